@@ -13,7 +13,7 @@
 //! cost is below that of every candidate that charges more.
 
 use crate::components::Battery;
-use crate::dp::{self, Problem, StateGrid, Transition};
+use crate::dp::{self, BatchCost, Problem, StateGrid, Transition};
 use crate::vehicle::candidates::CandidateSet;
 use serde::{Deserialize, Serialize};
 
@@ -112,15 +112,36 @@ impl dp::Stage for WeightedStage<'_> {
 
     /// Branch-free batch of [`BatteryStep::next`] (NaN where infeasible).
     #[inline(always)]
-    fn transition_batch(&self, c: usize, states: &[f64], next: &mut [f64], cost: &mut [f64]) {
-        let (p, g, b) = (self.p_batt[c], self.cost[c], self.step);
-        for ((x, n), k) in states.iter().zip(next.iter_mut()).zip(cost.iter_mut()) {
+    fn transition_batch(
+        &self,
+        c: usize,
+        states: &[f64],
+        next: &mut [f64],
+        _cost: &mut [f64],
+    ) -> BatchCost {
+        let (p, b) = (self.p_batt[c], self.step);
+        for (x, n) in states.iter().zip(next.iter_mut()) {
             let v = b.alpha * x + b.beta;
             let disc = v * v - b.four_r * p;
             let i = (v - disc.max(0.0).sqrt()) * b.inv_two_r;
             let ok = disc >= 0.0 && i >= b.i_min && i <= b.i_max;
             *n = if ok { x - i * b.dt_over_q } else { f64::NAN };
-            *k = g;
+        }
+        BatchCost::Uniform(self.cost[c])
+    }
+
+    /// The candidates are sorted by P_b and SoC' falls with P_b (weakly, also
+    /// in floating point: every operation of [`BatteryStep::next`] is
+    /// monotone), while the feasible ones form one run (I_b rises with P_b):
+    /// the highest SoC' is that of the first feasible candidate, the lowest
+    /// that of the last.
+    #[inline]
+    fn reach(&self, state: f64, up: bool) -> Option<f64> {
+        let next = |&p: &f64| self.step.next(p, state);
+        if up {
+            self.p_batt.iter().find_map(next)
+        } else {
+            self.p_batt.iter().rev().find_map(next)
         }
     }
 }
@@ -272,4 +293,47 @@ pub fn solve_weight(
         choices,
         transitions: sol.transitions_evaluated,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dp::Stage;
+
+    /// Powers from strong charging to beyond the current limit, sorted.
+    fn stage_powers() -> Vec<f64> {
+        (0..400).map(|i| -150e3 + 1e3 * i as f64).collect()
+    }
+
+    #[test]
+    fn reach_takes_the_first_and_last_feasible_candidates() {
+        let battery = Battery::default();
+        let p_batt = stage_powers();
+        let cost = vec![1.0; p_batt.len()];
+        let stage = WeightedStage {
+            p_batt: &p_batt,
+            cost: &cost,
+            step: BatteryStep::new(&battery, 1.0),
+        };
+        let scan = |x: f64, up: bool| {
+            (0..stage.num_candidates())
+                .filter_map(|c| stage.transition(c, x).map(|t| t.next_state))
+                .reduce(|a, b| if up == (b > a) { b } else { a })
+        };
+        let feasible = (0..p_batt.len()).filter(|&c| stage.transition(c, 0.5).is_some());
+        assert!(
+            feasible.count() < p_batt.len(),
+            "some candidates must be infeasible"
+        );
+        for soc in [0.3, 0.42, 0.5, 0.7, 0.9] {
+            for up in [true, false] {
+                let (fast, slow) = (stage.reach(soc, up), scan(soc, up));
+                assert_eq!(
+                    fast.map(f64::to_bits),
+                    slow.map(f64::to_bits),
+                    "SoC {soc}, up {up}"
+                );
+            }
+        }
+    }
 }

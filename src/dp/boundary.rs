@@ -23,13 +23,15 @@
 use super::error::DpError;
 use super::forward::ForwardPass;
 use super::grid::StateGrid;
+use super::kernel::min_over_candidates;
 use super::problem::{Problem, Stage, Transition};
+use super::row::Row;
 use super::solver::{Solution, Termination};
 
 /// A next state within this share of a cell from a grid point takes that
 /// point's value (so rounding never turns an exact landing next to an
 /// infeasible point into +∞).
-const ON_POINT: f64 = 1e-9;
+pub(super) const ON_POINT: f64 = 1e-9;
 
 /// Bisection steps for a boundary (interval width 1 → below 1e-13).
 const BISECTIONS: usize = 44;
@@ -56,93 +58,6 @@ impl Boundary {
     };
 }
 
-/// A cost-to-go row with its feasible interval, ready for fast interpolation.
-///
-/// The grid cells cut by a boundary get a virtual end value on the line
-/// through the boundary point and the cell's feasible end, so that plain
-/// linear interpolation of the adjusted row reproduces Ĩ[J] everywhere in
-/// [x_l, x_h] without a branch.
-struct Row {
-    values: Vec<f64>,
-    bound: Boundary,
-    lo: f64,
-    inv_step: f64,
-    last: usize,
-}
-
-impl Row {
-    fn new(grid: &StateGrid, values: &[f64], bound: Boundary) -> Self {
-        let mut v = values.to_vec();
-        let pts = grid.points();
-        let n = pts.len();
-        let cell = |x: f64| pts.partition_point(|&p| p <= x).clamp(1, n - 1) - 1;
-        let line = |x0: f64, j0: f64, x1: f64, j1: f64, x: f64| {
-            if x1 - x0 <= 0.0 {
-                j0.min(j1)
-            } else {
-                j0 + (x - x0) / (x1 - x0) * (j1 - j0)
-            }
-        };
-        if bound.lo <= bound.hi {
-            let (il, ih) = (cell(bound.lo), cell(bound.hi));
-            if il == ih && pts[il] < bound.lo && pts[il + 1] > bound.hi {
-                v[il] = line(bound.lo, bound.j_lo, bound.hi, bound.j_hi, pts[il]);
-                v[il + 1] = line(bound.lo, bound.j_lo, bound.hi, bound.j_hi, pts[il + 1]);
-            } else {
-                if pts[il] < bound.lo {
-                    v[il] = line(bound.lo, bound.j_lo, pts[il + 1], v[il + 1], pts[il]);
-                }
-                if pts[ih + 1] > bound.hi && pts[ih] <= bound.hi {
-                    v[ih + 1] = line(pts[ih], v[ih], bound.hi, bound.j_hi, pts[ih + 1]);
-                }
-            }
-        }
-        Row {
-            values: v,
-            bound,
-            lo: grid.lo(),
-            inv_step: 1.0 / grid.step(),
-            last: n - 2,
-        }
-    }
-
-    /// Whether x lies in the feasible interval (false for NaN).
-    #[inline(always)]
-    fn inside(&self, x: f64) -> bool {
-        x >= self.bound.lo && x <= self.bound.hi
-    }
-
-    /// The grid cell of x (index of its lower grid point).
-    #[inline(always)]
-    fn cell(&self, x: f64) -> usize {
-        ((((x - self.lo) * self.inv_step).max(0.0)) as usize).min(self.last)
-    }
-
-    /// Ĩ[J](x): +∞ outside [x_l, x_h], else linear interpolation of the
-    /// adjusted row (a landing on a grid point, within [`ON_POINT`], takes its value).
-    #[inline(always)]
-    fn interp(&self, x: f64) -> f64 {
-        let b = &self.bound;
-        let inside = x >= b.lo && x <= b.hi;
-        let u = ((x - self.lo) * self.inv_step).max(0.0);
-        let i = (u as usize).min(self.last);
-        let t = (u - i as f64).min(1.0);
-        let (j0, j1) = (self.values[i], self.values[i + 1]);
-        let v = if t <= ON_POINT {
-            j0
-        } else if t >= 1.0 - ON_POINT {
-            j1
-        } else {
-            j0 + t * (j1 - j0)
-        };
-        if inside {
-            v
-        } else {
-            f64::INFINITY
-        }
-    }
-}
-
 /// Best candidate at `x` against Ĩ[J_k+1].
 #[inline(always)]
 fn best<S: Stage>(stage: &S, nc: usize, row: &Row, x: f64) -> (f64, usize, Option<Transition>) {
@@ -162,138 +77,10 @@ fn best<S: Stage>(stage: &S, nc: usize, row: &Row, x: f64) -> (f64, usize, Optio
     (best, arg, chosen)
 }
 
-/// out_i = min_c [g(x_i, c) + Ĩ[J_k+1](f(x_i, c))] for a slice of states.
-///
-/// Candidate-major order: the inner loop over states has no dependency from
-/// one state to the next and its branches (feasible or not, interior or
-/// boundary interval) change rarely, which keeps the hot loop fast.
-#[inline(always)]
-fn min_over_candidates<S: Stage>(
-    stage: &S,
-    nc: usize,
-    next: &Row,
-    first: usize,
-    states: &[f64],
-    out: &mut [f64],
-) {
-    out.fill(f64::INFINITY);
-    let mut x_next = vec![0.0; states.len()];
-    let mut cost = vec![0.0; states.len()];
-    let mut tmp = vec![0.0; states.len()];
-    for c in 0..nc {
-        stage.transition_batch(c, states, &mut x_next, &mut cost);
-        accumulate(next, first, &x_next, &cost, out, &mut tmp);
-    }
-}
-
-/// out_j = min(out_j, g_j + Ĩ[J](x'_j)) for the states first + j.
-///
-/// One candidate moves neighbouring states by almost the same amount, so
-/// the cell of x'_j is the cell of state j shifted by a constant over long
-/// runs of j. Each run is found by bisection and interpolated with
-/// contiguous loads (a loop the compiler vectorises); a run whose cells turn
-/// out not to follow the shift is redone point by point, so the result is
-/// exactly that of [`Row::interp`].
-#[inline(always)]
-fn accumulate(row: &Row, first: usize, xn: &[f64], g: &[f64], out: &mut [f64], tmp: &mut [f64]) {
-    let n = xn.len();
-    let shift_of = |j: usize| row.cell(xn[j]) as isize - (first + j) as isize;
-    let mut j = 0;
-    while j < n {
-        if !row.inside(xn[j]) {
-            j += 1;
-            continue;
-        }
-        let shift = shift_of(j);
-        let in_run = |m: usize| row.inside(xn[m]) && shift_of(m) == shift;
-        let (mut lo, mut hi) = (j, n);
-        while hi - lo > 1 {
-            let mid = lo + (hi - lo) / 2;
-            if in_run(mid) {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        let end = hi;
-        let base = (first + j) as isize + shift;
-        if !dense_run(
-            row,
-            base as usize,
-            &xn[j..end],
-            &g[j..end],
-            &mut out[j..end],
-            &mut tmp[..end - j],
-        ) {
-            for m in j..end {
-                let v = g[m] + row.interp(xn[m]);
-                if v < out[m] {
-                    out[m] = v;
-                }
-            }
-        }
-        j = end;
-    }
-}
-
-/// Interpolates a run whose next states lie in the cells base, base + 1, …;
-/// false (and `out` untouched) if one of them does not.
-#[inline(always)]
-fn dense_run(
-    row: &Row,
-    base: usize,
-    xn: &[f64],
-    g: &[f64],
-    out: &mut [f64],
-    tmp: &mut [f64],
-) -> bool {
-    let len = xn.len();
-    let vals = &row.values[base..base + len + 1];
-    let (b_lo, b_hi, lo, inv) = (row.bound.lo, row.bound.hi, row.lo, row.inv_step);
-    let base_f = base as f64;
-    let mut bad = false;
-    for m in 0..len {
-        let x = xn[m];
-        let t = (x - lo) * inv - (base_f + m as f64);
-        let (j0, j1) = (vals[m], vals[m + 1]);
-        let v = if t <= ON_POINT {
-            j0
-        } else if t >= 1.0 - ON_POINT {
-            j1
-        } else {
-            j0 + t * (j1 - j0)
-        };
-        let inside = x >= b_lo && x <= b_hi;
-        bad |= inside & !(0.0..=1.0).contains(&t);
-        tmp[m] = g[m] + if inside { v } else { f64::INFINITY };
-    }
-    if bad {
-        return false;
-    }
-    for (o, &v) in out.iter_mut().zip(tmp.iter()) {
-        if v < *o {
-            *o = v;
-        }
-    }
-    true
-}
-
-/// max_c f(x, c) (`up`) or min_c f(x, c) over feasible candidates.
-fn reach<S: Stage>(stage: &S, nc: usize, x: f64, up: bool) -> Option<f64> {
-    (0..nc)
-        .filter_map(|c| stage.transition(c, x).map(|t| t.next_state))
-        .reduce(|a, b| if up == (b > a) { b } else { a })
-}
-
 /// The feasible interval of a stage given that of the next one.
-fn stage_interval<S: Stage>(
-    stage: &S,
-    nc: usize,
-    grid: &StateGrid,
-    next: &Boundary,
-) -> Option<(f64, f64)> {
-    let up = |x: f64| reach(stage, nc, x, true);
-    let down = |x: f64| reach(stage, nc, x, false);
+fn stage_interval<S: Stage>(stage: &S, grid: &StateGrid, next: &Boundary) -> Option<(f64, f64)> {
+    let up = |x: f64| stage.reach(x, true);
+    let down = |x: f64| stage.reach(x, false);
     let reaches_up = |x: f64| up(x).is_some_and(|v| v >= next.lo);
     let reaches_down = |x: f64| down(x).is_some_and(|v| v <= next.hi);
     // The grid bounds hold to within rounding (ON_POINT of a cell).
@@ -407,7 +194,7 @@ fn backward<P: Problem>(
         let (head, tail) = values.split_at_mut((k + 1) * n);
         let (row, next) = (&mut head[k * n..], &tail[..n]);
         let nb = bounds[k + 1];
-        let Some((x_l, x_h)) = stage_interval(&stage, nc, grid, &nb) else {
+        let Some((x_l, x_h)) = stage_interval(&stage, grid, &nb) else {
             continue;
         };
         let next = Row::new(grid, next, nb);
@@ -416,7 +203,6 @@ fn backward<P: Problem>(
         evaluated += (inside.len() * nc) as u64;
         min_over_candidates(
             &stage,
-            nc,
             &next,
             inside.start,
             &grid.points()[inside.clone()],

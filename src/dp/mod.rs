@@ -8,6 +8,9 @@
 //! - [`solver`]: the options ([`DpOptions`], [`Conventions`]), the backward
 //!   pass tables ([`CostToGo`], [`Policy`]) and the runner [`solve`], which
 //!   returns a [`Solution`] with a [`Termination`] reason;
+//! - [`boundary`]: the final-state window by the boundary-line method,
+//!   with the cost-to-go row it interpolates (`row`) and the hot loop
+//!   compiled per vector width (`kernel`);
 //! - [`forward`]: the forward pass on the true model ([`ForwardPass`]);
 //! - [`error`]: [`DpError`] for inputs the solver refuses.
 //!
@@ -47,14 +50,16 @@ pub mod boundary;
 pub mod error;
 pub mod forward;
 pub mod grid;
+mod kernel;
 pub mod problem;
+mod row;
 pub mod solver;
 
 pub use boundary::{solve_with_final_window, Boundary};
 pub use error::DpError;
 pub use forward::ForwardPass;
 pub use grid::StateGrid;
-pub use problem::{Problem, Stage, Transition};
+pub use problem::{BatchCost, Problem, Stage, Transition};
 pub use solver::{solve, Conventions, CostToGo, DpOptions, Policy, Solution, Termination};
 
 #[cfg(test)]

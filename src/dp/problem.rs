@@ -66,10 +66,12 @@ pub trait Stage {
         None
     }
 
-    /// Applies `candidate` to a batch of states: `next[i]` and `cost[i]` for
-    /// `states[i]`, with `next[i] = NaN` where infeasible. The default calls
-    /// [`Stage::transition`]; problems override it with a branch-free loop
-    /// for the backward pass's hot path.
+    /// Applies `candidate` to a batch of states: `next[i]` for `states[i]`,
+    /// `NaN` where infeasible, and the stage costs, either one for the whole
+    /// batch ([`BatchCost::Uniform`]) or written to `cost[i]`
+    /// ([`BatchCost::PerState`]). The default calls [`Stage::transition`];
+    /// problems override it with a branch-free loop for the backward pass's
+    /// hot path.
     #[inline]
     fn transition_batch(
         &self,
@@ -77,7 +79,7 @@ pub trait Stage {
         states: &[f64],
         next: &mut [f64],
         cost: &mut [f64],
-    ) {
+    ) -> BatchCost {
         for ((x, n), g) in states.iter().zip(next.iter_mut()).zip(cost.iter_mut()) {
             match self.transition(candidate, *x) {
                 Some(t) => {
@@ -90,5 +92,25 @@ pub trait Stage {
                 }
             }
         }
+        BatchCost::PerState
     }
+
+    /// max_c f(x, c) (`up`) or min_c f(x, c) over the feasible candidates;
+    /// None if none is feasible. The default scans every candidate; a
+    /// problem that knows the order of its candidates overrides it.
+    #[inline]
+    fn reach(&self, state: f64, up: bool) -> Option<f64> {
+        (0..self.num_candidates())
+            .filter_map(|c| self.transition(c, state).map(|t| t.next_state))
+            .reduce(|a, b| if up == (b > a) { b } else { a })
+    }
+}
+
+/// The stage cost of a batch of transitions (see [`Stage::transition_batch`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum BatchCost {
+    /// The same cost for every state of the batch.
+    Uniform(f64),
+    /// One cost per state, written to the batch's cost slice.
+    PerState,
 }

@@ -1,0 +1,168 @@
+//! The backward pass's hot loop, J_k(x_i) = min_c [g_k(x_i, c) + Ĩ[J_k+1](f_k(x_i, c))]
+//! over a slice of grid states, compiled for the widest vector unit the CPU has.
+//!
+//! The same source is compiled three times: for AVX-512, for AVX2 and for the
+//! x86-64 baseline (SSE2); the choice is made once per call from the CPU's
+//! features. The results are bit-identical: only additions, multiplications,
+//! square roots and comparisons are used, which IEEE 754 rounds the same at
+//! every vector width, and floating-point contraction into fused
+//! multiply-adds is never enabled by the compiler.
+
+use super::problem::{BatchCost, Stage};
+use super::row::{accumulate, Row};
+
+/// out_i = min_c [g(x_i, c) + Ĩ[J_k+1](f(x_i, c))] for the grid states
+/// `states` = grid points `first..first + states.len()`.
+pub(super) fn min_over_candidates<S: Stage>(
+    stage: &S,
+    next: &Row,
+    first: usize,
+    states: &[f64],
+    out: &mut [f64],
+) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the CPU supports AVX-512F (checked just above).
+            return unsafe { min_over_candidates_avx512(stage, next, first, states, out) };
+        }
+        if std::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2 (checked just above).
+            return unsafe { min_over_candidates_avx2(stage, next, first, states, out) };
+        }
+    }
+    min_over_candidates_any(stage, next, first, states, out)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512dq,avx512vl,avx2,avx")]
+unsafe fn min_over_candidates_avx512<S: Stage>(
+    stage: &S,
+    next: &Row,
+    first: usize,
+    states: &[f64],
+    out: &mut [f64],
+) {
+    min_over_candidates_any(stage, next, first, states, out)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,avx")]
+unsafe fn min_over_candidates_avx2<S: Stage>(
+    stage: &S,
+    next: &Row,
+    first: usize,
+    states: &[f64],
+    out: &mut [f64],
+) {
+    min_over_candidates_any(stage, next, first, states, out)
+}
+
+/// The loop itself; inlined into each of the feature-specific copies.
+/// Candidate-major order: the inner loops over states have no dependency
+/// from one state to the next and their branches (feasible or not, interior
+/// or boundary interval) change rarely.
+#[inline(always)]
+fn min_over_candidates_any<S: Stage>(
+    stage: &S,
+    next: &Row,
+    first: usize,
+    states: &[f64],
+    out: &mut [f64],
+) {
+    out.fill(f64::INFINITY);
+    let mut x_next = vec![0.0; states.len()];
+    let mut cost = vec![0.0; states.len()];
+    for c in 0..stage.num_candidates() {
+        match stage.transition_batch(c, states, &mut x_next, &mut cost) {
+            BatchCost::Uniform(g) => accumulate(next, first, &x_next, |_| g, out),
+            BatchCost::PerState => accumulate(next, first, &x_next, |m| cost[m], out),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dp::{Boundary, StateGrid, Transition};
+
+    /// Candidates that move the state by a state-dependent amount (some
+    /// across several cells, some infeasible at low states) with costs that
+    /// depend on the state.
+    struct Curved {
+        pull: Vec<f64>,
+    }
+
+    impl Stage for Curved {
+        fn num_candidates(&self) -> usize {
+            self.pull.len()
+        }
+        fn transition(&self, c: usize, x: f64) -> Option<Transition> {
+            let p = self.pull[c];
+            let disc = 1.0 + x - p;
+            (disc >= 0.0).then(|| Transition {
+                next_state: x + 0.1 * (1.0 - disc.sqrt()),
+                cost: (c as f64 * 0.37).sin() + x * p,
+            })
+        }
+    }
+
+    fn reference(stage: &Curved, row: &Row, states: &[f64]) -> Vec<f64> {
+        states
+            .iter()
+            .map(|&x| {
+                (0..stage.num_candidates())
+                    .filter_map(|c| stage.transition(c, x))
+                    .map(|t| t.cost + row.interp(t.next_state))
+                    .filter(|v| !v.is_nan())
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn every_vector_width_gives_the_bits_of_the_scalar_interpolation() {
+        let grid = StateGrid::linspace(0.0, 1.0, 101).unwrap();
+        let values: Vec<f64> = grid
+            .points()
+            .iter()
+            .map(|x| (7.0 * x).cos() + x * x)
+            .collect();
+        let bound = Boundary {
+            lo: 0.123,
+            j_lo: 0.9,
+            hi: 0.871,
+            j_hi: 1.4,
+        };
+        let row = Row::new(&grid, &values, bound);
+        let stage = Curved {
+            pull: (0..60).map(|i| -0.8 + 0.06 * i as f64).collect(),
+        };
+        let (first, states) = (2, &grid.points()[2..]);
+        let expected = reference(&stage, &row, states);
+        assert!(expected.iter().any(|v| v.is_finite()));
+        assert!(expected.iter().any(|v| v.is_infinite()));
+        let mut out = vec![0.0; states.len()];
+        min_over_candidates_any(&stage, &row, first, states, &mut out);
+        assert_eq!(bits(&out), bits(&expected), "portable loop");
+        min_over_candidates(&stage, &row, first, states, &mut out);
+        assert_eq!(bits(&out), bits(&expected), "dispatched loop");
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::is_x86_feature_detected!("avx2") {
+                // SAFETY: AVX2 is available (checked just above).
+                unsafe { min_over_candidates_avx2(&stage, &row, first, states, &mut out) };
+                assert_eq!(bits(&out), bits(&expected), "AVX2 loop");
+            }
+            if std::is_x86_feature_detected!("avx512f") {
+                // SAFETY: AVX-512F is available (checked just above).
+                unsafe { min_over_candidates_avx512(&stage, &row, first, states, &mut out) };
+                assert_eq!(bits(&out), bits(&expected), "AVX-512 loop");
+            }
+        }
+    }
+
+    fn bits(v: &[f64]) -> Vec<u64> {
+        v.iter().map(|x| x.to_bits()).collect()
+    }
+}

@@ -1,0 +1,192 @@
+//! A cost-to-go row Ĩ[J_k+1] with its feasible interval, and its
+//! interpolation at a batch of next states (the backward pass's hot loop).
+
+use super::boundary::{Boundary, ON_POINT};
+use super::grid::StateGrid;
+
+/// A cost-to-go row with its feasible interval, ready for fast interpolation.
+///
+/// The grid cells cut by a boundary get a virtual end value on the line
+/// through the boundary point and the cell's feasible end, so that plain
+/// linear interpolation of the adjusted row reproduces Ĩ[J] everywhere in
+/// [x_l, x_h] without a branch.
+pub(super) struct Row {
+    /// The adjusted cost-to-go on the grid points.
+    pub(super) values: Vec<f64>,
+    /// The feasible interval and the cost-to-go on its ends.
+    pub(super) bound: Boundary,
+    /// First grid point.
+    pub(super) lo: f64,
+    /// 1 / grid step.
+    pub(super) inv_step: f64,
+    /// Index of the last cell (number of grid points − 2).
+    pub(super) last: usize,
+}
+
+impl Row {
+    pub(super) fn new(grid: &StateGrid, values: &[f64], bound: Boundary) -> Self {
+        let mut v = values.to_vec();
+        let pts = grid.points();
+        let n = pts.len();
+        let cell = |x: f64| pts.partition_point(|&p| p <= x).clamp(1, n - 1) - 1;
+        let line = |x0: f64, j0: f64, x1: f64, j1: f64, x: f64| {
+            if x1 - x0 <= 0.0 {
+                j0.min(j1)
+            } else {
+                j0 + (x - x0) / (x1 - x0) * (j1 - j0)
+            }
+        };
+        if bound.lo <= bound.hi {
+            let (il, ih) = (cell(bound.lo), cell(bound.hi));
+            if il == ih && pts[il] < bound.lo && pts[il + 1] > bound.hi {
+                v[il] = line(bound.lo, bound.j_lo, bound.hi, bound.j_hi, pts[il]);
+                v[il + 1] = line(bound.lo, bound.j_lo, bound.hi, bound.j_hi, pts[il + 1]);
+            } else {
+                if pts[il] < bound.lo {
+                    v[il] = line(bound.lo, bound.j_lo, pts[il + 1], v[il + 1], pts[il]);
+                }
+                if pts[ih + 1] > bound.hi && pts[ih] <= bound.hi {
+                    v[ih + 1] = line(pts[ih], v[ih], bound.hi, bound.j_hi, pts[ih + 1]);
+                }
+            }
+        }
+        Row {
+            values: v,
+            bound,
+            lo: grid.lo(),
+            inv_step: 1.0 / grid.step(),
+            last: n - 2,
+        }
+    }
+
+    /// Whether x lies in the feasible interval (false for NaN).
+    #[inline(always)]
+    pub(super) fn inside(&self, x: f64) -> bool {
+        x >= self.bound.lo && x <= self.bound.hi
+    }
+
+    /// The grid cell of x (index of its lower grid point).
+    #[inline(always)]
+    pub(super) fn cell(&self, x: f64) -> usize {
+        ((((x - self.lo) * self.inv_step).max(0.0)) as usize).min(self.last)
+    }
+
+    /// Ĩ[J](x): +∞ outside [x_l, x_h], else linear interpolation of the
+    /// adjusted row (a landing on a grid point, within [`ON_POINT`], takes its value).
+    #[inline(always)]
+    pub(super) fn interp(&self, x: f64) -> f64 {
+        let b = &self.bound;
+        let inside = x >= b.lo && x <= b.hi;
+        let u = ((x - self.lo) * self.inv_step).max(0.0);
+        let i = (u as usize).min(self.last);
+        let t = (u - i as f64).min(1.0);
+        let (j0, j1) = (self.values[i], self.values[i + 1]);
+        let v = if t <= ON_POINT {
+            j0
+        } else if t >= 1.0 - ON_POINT {
+            j1
+        } else {
+            j0 + t * (j1 - j0)
+        };
+        if inside {
+            v
+        } else {
+            f64::INFINITY
+        }
+    }
+}
+
+/// out_j = min(out_j, g_j + Ĩ[J](x'_j)) for the states first + j.
+///
+/// One candidate moves neighbouring states by almost the same amount, so
+/// the cell of x'_j is the cell of state j shifted by a constant over long
+/// runs of j. Each run is found by bisection and interpolated with
+/// contiguous loads (a loop the compiler vectorises); a run whose cells turn
+/// out not to follow the shift is redone point by point, so the result is
+/// exactly that of [`Row::interp`].
+#[inline(always)]
+pub(super) fn accumulate(
+    row: &Row,
+    first: usize,
+    xn: &[f64],
+    g: impl Fn(usize) -> f64,
+    out: &mut [f64],
+) {
+    let n = xn.len();
+    let shift_of = |j: usize| row.cell(xn[j]) as isize - (first + j) as isize;
+    let mut j = 0;
+    while j < n {
+        if !row.inside(xn[j]) {
+            j += 1;
+            continue;
+        }
+        let shift = shift_of(j);
+        let in_run = |m: usize| row.inside(xn[m]) && shift_of(m) == shift;
+        let (mut lo, mut hi) = (j, n);
+        while hi - lo > 1 {
+            let mid = lo + (hi - lo) / 2;
+            if in_run(mid) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let end = hi;
+        let base = ((first + j) as isize + shift) as usize;
+        if !dense_run(row, base, &xn[j..end], |m| g(j + m), &mut out[j..end]) {
+            for m in j..end {
+                let v = g(m) + row.interp(xn[m]);
+                if v < out[m] {
+                    out[m] = v;
+                }
+            }
+        }
+        j = end;
+    }
+}
+
+/// Interpolates a run whose next states lie in the cells base, base + 1, …;
+/// false (and `out` untouched) if one of them does not.
+///
+/// Two passes: the first only checks the cells, the second interpolates
+/// and takes the minimum in place (both loops vectorise).
+#[inline(always)]
+fn dense_run(
+    row: &Row,
+    base: usize,
+    xn: &[f64],
+    g: impl Fn(usize) -> f64,
+    out: &mut [f64],
+) -> bool {
+    let len = xn.len();
+    let (b_lo, b_hi, lo, inv) = (row.bound.lo, row.bound.hi, row.lo, row.inv_step);
+    let base_f = base as f64;
+    let offset = |m: usize, x: f64| (x - lo) * inv - (base_f + m as f64);
+    let mut bad = false;
+    for (m, &x) in xn.iter().enumerate() {
+        let t = offset(m, x);
+        bad |= (x >= b_lo && x <= b_hi) & !(0.0..=1.0).contains(&t);
+    }
+    if bad {
+        return false;
+    }
+    let vals = &row.values[base..base + len + 1];
+    for m in 0..len {
+        let x = xn[m];
+        let t = offset(m, x);
+        let (j0, j1) = (vals[m], vals[m + 1]);
+        let v = if t <= ON_POINT {
+            j0
+        } else if t >= 1.0 - ON_POINT {
+            j1
+        } else {
+            j0 + t * (j1 - j0)
+        };
+        let inside = x >= b_lo && x <= b_hi;
+        let total = g(m) + if inside { v } else { f64::INFINITY };
+        if total < out[m] {
+            out[m] = total;
+        }
+    }
+    true
+}
