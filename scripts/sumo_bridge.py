@@ -51,6 +51,10 @@ MAX_DURATION_S = 6.0 * 3600.0
 MIN_END_EDGE_M = 30.0
 # Speed below which a vehicle counts as standing (m/s).
 STANDSTILL_MPS = 0.1
+# Highest |acceleration| of a kept mission, m/s²: the cycle reader's limit
+# (MAX_ACCEL_MPS2 in src/cycle/validate.rs). SUMO's emergency braking (to
+# avoid a collision) exceeds it; such missions are dropped.
+MAX_ACCEL_MPS2 = 6.0
 
 CSV_HEADER = "time_s,speed_mps,altitude_m,distance_m"
 INDEX_HEADER = "mission_id,network,seed,duration_s,distance_m,elevation_gain_m,stops"
@@ -356,6 +360,13 @@ def step(sumo, state: RunState) -> None:
             trace.sample(sumo, vid, now)
 
 
+def peak_acceleration(trace: Trace) -> float:
+    """Largest |Δv/Δt| between consecutive samples, on the speeds as written (4 decimals)."""
+    speeds = [float(f"{v:.4f}") for v in trace.speed_mps]
+    return max((abs(v1 - v0) / (t1 - t0) for v0, v1, t0, t1 in
+                zip(speeds, speeds[1:], trace.time_s, trace.time_s[1:])), default=0.0)
+
+
 def sumo_args(net_file: Path, seed: int, log_path: str) -> list[str]:
     """Command line for the in-process SUMO."""
     return ["sumo", "-n", str(net_file), "--step-length", "1", "--seed", str(seed),
@@ -421,9 +432,11 @@ def generate(network: str, seed: int, missions: int, demand: float = 1.0,
         simulated = float(sumo.simulation.getTime())
     finally:
         sumo.close()
-    done = sorted(state.finished)
+    harsh = {v for v in state.finished if peak_acceleration(state.traces[v]) > MAX_ACCEL_MPS2}
+    done = sorted(state.finished - harsh)
     return {"network": name, "seed": seed, "dropped_teleported": len(state.teleported),
             "dropped_unfinished": len(trips) - len(state.finished) - len(state.teleported),
+            "dropped_hard_braking": len(harsh),
             "simulated_s": simulated,
             "missions": [mission_dict(v, state.trips[v], state.traces[v]) for v in done[:missions]]}
 

@@ -542,6 +542,7 @@ fn convert(
         sumo_version,
         dropped_teleported: extract(d, "dropped_teleported")?,
         dropped_unfinished: extract(d, "dropped_unfinished")?,
+        dropped_hard_braking: extract(d, "dropped_hard_braking")?,
         simulated_s: extract(d, "simulated_s")?,
         missions,
     })

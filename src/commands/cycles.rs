@@ -49,11 +49,12 @@ fn generate(a: GenerateArgs) -> Result<ExitCode> {
     let wall_s = started.elapsed().as_secs_f64();
     let written = generated.missions.len();
     println!(
-        "{written} missions written to {} (dropped: {} teleported, {} unfinished; \
-         simulated {:.0} s; wall {:.1} s, {:.1} missions/min)",
+        "{written} missions written to {} (dropped: {} teleported, {} unfinished, \
+         {} hard braking; simulated {:.0} s; wall {:.1} s, {:.1} missions/min)",
         a.out.display(),
         generated.dropped_teleported,
         generated.dropped_unfinished,
+        generated.dropped_hard_braking,
         generated.simulated_s,
         wall_s,
         written as f64 / (wall_s / 60.0).max(1e-9),

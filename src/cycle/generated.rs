@@ -72,6 +72,9 @@ pub struct Generated {
     pub dropped_teleported: usize,
     /// Mission vehicles dropped because they had not arrived when the run ended.
     pub dropped_unfinished: usize,
+    /// Missions dropped because their trace brakes harder than
+    /// [`MAX_ACCEL_MPS2`](crate::cycle::MAX_ACCEL_MPS2) (SUMO's emergency braking).
+    pub dropped_hard_braking: usize,
     /// Simulated time in s.
     pub simulated_s: f64,
     /// Completed missions, sorted by vehicle id.
@@ -274,6 +277,7 @@ mod tests {
             sumo_version: "1.28.0".into(),
             dropped_teleported: 0,
             dropped_unfinished: 1,
+            dropped_hard_braking: 0,
             simulated_s: 100.0,
             missions: vec![mission("m00002"), mission("m00001")],
         }

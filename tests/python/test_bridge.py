@@ -72,6 +72,13 @@ class GeneratedMissions(unittest.TestCase):
         for m in self.result["missions"]:
             self.assertLess(m["speed_mps"][-2], 1.0, m["vehicle_id"])
 
+    def test_no_kept_mission_brakes_harder_than_the_reader_accepts(self):
+        self.assertIn("dropped_hard_braking", self.result)
+        for m in self.result["missions"]:
+            v = [float(f"{x:.4f}") for x in m["speed_mps"]]
+            peak = max(abs(b - a) for a, b in zip(v, v[1:]))
+            self.assertLessEqual(peak, sumo_bridge.MAX_ACCEL_MPS2, m["vehicle_id"])
+
     def test_integrated_speed_matches_distance(self):
         for m in self.result["missions"]:
             v = m["speed_mps"]
@@ -135,6 +142,15 @@ class Formatting(unittest.TestCase):
     def test_stops_count_transitions_into_standstill(self):
         self.assertEqual(sumo_bridge.count_stops([0, 0, 1, 2, 0.05, 0, 3, 0]), 2)
         self.assertEqual(sumo_bridge.count_stops([0, 0, 0]), 0)
+
+    def test_peak_acceleration_uses_the_written_speeds(self):
+        trace = sumo_bridge.Trace(depart_s=0.0)
+        trace.time_s.extend([0, 1, 2, 3])
+        trace.speed_mps.extend([10.0, 10.00004, 3.0, 0.0])
+        self.assertAlmostEqual(sumo_bridge.peak_acceleration(trace), 7.0, delta=1e-12)
+        trace.speed_mps[2] = 4.0000001
+        self.assertAlmostEqual(sumo_bridge.peak_acceleration(trace), 6.0, delta=1e-12)
+        self.assertEqual(sumo_bridge.peak_acceleration(sumo_bridge.Trace(depart_s=0.0)), 0.0)
 
     def test_index_row(self):
         m = {"vehicle_id": "m1", "time_s": array("d", [0, 1, 2, 3]),
