@@ -1,0 +1,261 @@
+//! Running the study: the base vehicle and the three hybrids per cycle,
+//! with the front refined at the base vehicle's NOx.
+
+use super::*;
+use crate::cycle::{standard, Cycle, CycleError};
+use crate::evaluate::{evaluate_arch_with, ArchResult, EvalError, Settings};
+use crate::mission::{Features, Mission};
+use crate::ocp::{solve_weight, OcpError};
+use crate::pareto::{pareto_points, Front, SweepInput};
+use crate::simulate::simulate_base;
+use crate::simulate::Simulation;
+use crate::study::fnv1a64_hex;
+use crate::vehicle::{Arch, VehicleParams};
+use rayon::prelude::*;
+use serde::Serialize;
+use std::time::Instant;
+
+/// The base vehicle on one cycle.
+#[derive(Clone, Debug, Serialize)]
+pub struct BaseSummary {
+    /// H2₀, g.
+    pub h2_g: f64,
+    /// NOx₀, g.
+    pub nox_g: f64,
+    /// H2₀ per distance, kg/100 km.
+    pub h2_kg_per_100km: f64,
+    /// NOx₀ per distance, mg/km.
+    pub nox_mg_per_km: f64,
+}
+
+/// Everything computed on one cycle.
+#[derive(Clone, Debug, Serialize)]
+pub struct CycleRun {
+    /// Which cycle.
+    pub which: PaperCycle,
+    /// The cycle's name (file stem).
+    pub name: String,
+    /// FNV-1a 64-bit hash of the cycle as written by [`Cycle::to_csv_string`].
+    pub cycle_fnv1a64: String,
+    /// `source` metadata of the cycle.
+    pub source: String,
+    /// Mission features.
+    pub features: Features,
+    /// The base vehicle.
+    pub base: BaseSummary,
+    /// One result per hybrid, in [`Arch::HYBRIDS`] order.
+    #[serde(skip)]
+    pub archs: Vec<ArchResult>,
+    /// Wall time of the cycle (base and all hybrids), s.
+    pub wall_s: f64,
+}
+
+impl CycleRun {
+    /// The result of one hybrid.
+    pub fn arch(&self, arch: Arch) -> Option<&ArchResult> {
+        self.archs.iter().find(|r| r.arch == arch)
+    }
+
+    /// H2 at NOx = NOx₀ (S⁻⁻), g; the base vehicle's H2₀ for [`Arch::Base`].
+    pub fn h2_equal_nox_g(&self, arch: Arch) -> Option<f64> {
+        if arch == Arch::Base {
+            return Some(self.base.h2_g);
+        }
+        self.arch(arch).map(|r| r.kpis.h2_equal_nox_g)
+    }
+
+    /// NOx/NOx₀ of the two front points that S⁻⁻ is interpolated between
+    /// (None for the base vehicle or when NOx₀ is outside the front).
+    pub fn equal_nox_bracket(&self, arch: Arch) -> Option<(f64, f64)> {
+        let r = self.arch(arch)?;
+        let f = pareto_points(&r.front.points);
+        let nox = self.base.nox_g;
+        let i = f.iter().position(|p| p.nox_g >= nox)?;
+        let lo = if i == 0 { f[0] } else { f[i - 1] };
+        Some((lo.nox_g / nox, f[i].nox_g / nox))
+    }
+
+    /// Whether NOx₀ lies outside the front's NOx range, so S⁻⁻ is an end of
+    /// the front rather than an interpolation (false for the base vehicle).
+    pub fn equal_nox_clamped(&self, arch: Arch) -> bool {
+        self.arch(arch).is_some_and(|r| {
+            let f = pareto_points(&r.front.points);
+            let (lo, hi) = (f[0].nox_g, f[f.len() - 1].nox_g);
+            !(lo..=hi).contains(&self.base.nox_g)
+        })
+    }
+}
+
+/// The value of a comparison on a cycle: H2_a(S⁻⁻)/H2_b(S⁻⁻) − 1.
+pub fn compare(run: &CycleRun, c: Comparison) -> Option<f64> {
+    Some(run.h2_equal_nox_g(c.a)? / run.h2_equal_nox_g(c.b)? - 1.0)
+}
+
+/// The results of the whole study.
+#[derive(Clone, Debug)]
+pub struct PaperResults {
+    /// One run per cycle, in [`PaperCycle::ALL`] order.
+    pub runs: Vec<CycleRun>,
+    /// The numerical settings.
+    pub settings: Settings,
+    /// The vehicle parameters.
+    pub params: VehicleParams,
+    /// Total wall time, s.
+    pub wall_s: f64,
+}
+
+impl PaperResults {
+    /// The run of one cycle.
+    pub fn run(&self, which: PaperCycle) -> Option<&CycleRun> {
+        self.runs.iter().find(|r| r.which == which)
+    }
+}
+
+/// The cycles of the study: WLTC, the given urban cycle, and the standard
+/// real-driving, mountain and highway cycles.
+pub fn paper_cycles(urban: Cycle) -> Result<Vec<(PaperCycle, Cycle)>, CycleError> {
+    Ok(vec![
+        (PaperCycle::Wltc, standard::wltc_class3b()?),
+        (PaperCycle::Urban, urban),
+        (PaperCycle::RealDriving, standard::real_driving()?),
+        (PaperCycle::Mountain, standard::mountain()?),
+        (PaperCycle::Highway, standard::highway()?),
+    ])
+}
+
+/// S⁻⁻ is accepted when a solved point has NOx within this share of NOx₀.
+pub const EQUAL_NOX_TOLERANCE: f64 = 0.05;
+/// Most extra weights solved to bracket NOx₀ (each halves the log-λ_N gap).
+pub const EQUAL_NOX_MAX_REFINEMENTS: usize = 8;
+
+/// Adds points to a front near NOx = `target` by bisection on log λ_N
+/// between the two neighbouring weights whose NOx brackets the target, until
+/// a point lies within `tol`·target, the weights are within 0.1 % of each
+/// other (NOx jumps there: the front has a gap that no weight reaches), or
+/// `max_iter` weights were solved. S⁻⁻ is read off the front by linear
+/// interpolation, which overestimates H2 across a wide gap of a convex
+/// front; the default sweep spaces weights by λ_N, not by NOx, and can
+/// leave such a gap around NOx₀. Returns the number of points added.
+pub fn refine_at_nox(
+    input: &SweepInput,
+    front: &mut Front,
+    target: f64,
+    tol: f64,
+    max_iter: usize,
+) -> Result<usize, OcpError> {
+    let tri_weight = front.triangle.map(|i| front.points[i].weight);
+    let mut added = 0;
+    while added < max_iter {
+        let pts = &front.points;
+        if pts.iter().any(|p| (p.nox_g - target).abs() <= tol * target) {
+            break;
+        }
+        let Some(i) = (1..pts.len()).find(|&i| pts[i - 1].nox_g > target && pts[i].nox_g <= target)
+        else {
+            break;
+        };
+        let (a, b) = (pts[i - 1].weight, pts[i].weight);
+        if a > 0.0 && b / a < 1.001 {
+            break;
+        }
+        let w = if a > 0.0 { (a * b).sqrt() } else { b / 4.0 };
+        let p = solve_weight(input.set, input.battery, input.dt, input.dp, w)?;
+        front.points.push(p);
+        front.points.sort_by(|x, y| x.weight.total_cmp(&y.weight));
+        added += 1;
+    }
+    if added > 0 {
+        let pts = &front.points;
+        front.star = 0;
+        front.square = (0..pts.len())
+            .min_by(|&x, &y| {
+                pts[x]
+                    .nox_g
+                    .total_cmp(&pts[y].nox_g)
+                    .then(pts[x].h2_g.total_cmp(&pts[y].h2_g))
+            })
+            .unwrap_or(0);
+        front.triangle = tri_weight.and_then(|w| pts.iter().position(|p| p.weight == w));
+    }
+    Ok(added)
+}
+
+/// [`crate::evaluate::evaluate_arch`] plus [`refine_at_nox`] at NOx₀, so that
+/// S⁻⁻ (the equal-NOx comparisons) is read between close points.
+pub fn evaluate_refined(
+    params: &VehicleParams,
+    mission: &Mission,
+    base: &Simulation,
+    arch: Arch,
+    settings: &Settings,
+) -> Result<ArchResult, EvalError> {
+    evaluate_arch_with(params, mission, base, arch, settings, |input, front| {
+        refine_at_nox(
+            input,
+            front,
+            base.nox_g,
+            EQUAL_NOX_TOLERANCE,
+            EQUAL_NOX_MAX_REFINEMENTS,
+        )
+        .map(|_| ())
+    })
+}
+
+/// Evaluates the base vehicle and the three hybrids on one cycle.
+pub fn run_cycle(
+    params: &VehicleParams,
+    settings: &Settings,
+    which: PaperCycle,
+    cycle: &Cycle,
+) -> Result<CycleRun, PaperError> {
+    let t0 = Instant::now();
+    let mission = Mission::from_cycle(cycle, &settings.grade())?;
+    let base = simulate_base(params, &mission)?;
+    // The hybrids are independent: in parallel (the root finding for S▲ inside
+    // one front is sequential, so this is what keeps both cores busy).
+    let archs = Arch::HYBRIDS
+        .par_iter()
+        .map(|&a| evaluate_refined(params, &mission, &base, a, settings))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(CycleRun {
+        which,
+        name: cycle.name.clone(),
+        cycle_fnv1a64: fnv1a64_hex(cycle.to_csv_string().as_bytes()),
+        source: cycle.metadata_value("source").unwrap_or("").to_string(),
+        features: mission.features.clone(),
+        base: BaseSummary {
+            h2_g: base.h2_g,
+            nox_g: base.nox_g,
+            h2_kg_per_100km: base.h2_kg_per_100km,
+            nox_mg_per_km: base.nox_mg_per_km,
+        },
+        archs,
+        wall_s: t0.elapsed().as_secs_f64(),
+    })
+}
+
+/// Runs the study on the given cycles; `progress` is called after each cycle.
+pub fn run_paper(
+    params: &VehicleParams,
+    settings: &Settings,
+    cycles: &[(PaperCycle, Cycle)],
+    progress: &dyn Fn(&CycleRun),
+) -> Result<PaperResults, PaperError> {
+    let t0 = Instant::now();
+    let mut runs = Vec::with_capacity(cycles.len());
+    for (which, cycle) in cycles {
+        let run = run_cycle(params, settings, *which, cycle)?;
+        progress(&run);
+        runs.push(run);
+    }
+    Ok(PaperResults {
+        runs,
+        settings: settings.clone(),
+        params: params.clone(),
+        wall_s: t0.elapsed().as_secs_f64(),
+    })
+}
+
+// ---------------------------------------------------------------------------
+// Tables
+// ---------------------------------------------------------------------------

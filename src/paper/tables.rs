@@ -1,0 +1,174 @@
+//! The study's tables: Table 5, the equal-NOx comparisons and the cycles.
+
+use super::*;
+use crate::report::tables::{Cell, Column, Table};
+use crate::vehicle::Arch;
+
+fn col(md: &str, csv: &str, numeric: bool) -> Column {
+    Column {
+        md: md.into(),
+        tex: md.into(),
+        csv: csv.into(),
+        csv_only: false,
+        numeric,
+    }
+}
+
+fn csv_only(mut c: Column) -> Column {
+    c.csv_only = true;
+    c
+}
+
+fn text(s: impl Into<String>) -> Cell {
+    Cell::Text(s.into())
+}
+
+/// Table 5 for every hybrid on the four Table-5 cycles, with the paper's
+/// values (mixed only) alongside.
+pub fn table5(res: &PaperResults) -> Table {
+    let mut rows = Vec::new();
+    for run in res.runs.iter().filter(|r| r.which != PaperCycle::Wltc) {
+        for arch in [Arch::Mixed, Arch::Series, Arch::Parallel] {
+            let Some(r) = run.arch(arch) else { continue };
+            let k = &r.kpis;
+            let m = !k.s_tri_reachable;
+            let paper = (arch == Arch::Mixed)
+                .then(|| run.which.paper_table5())
+                .flatten();
+            let p = |f: fn(&PaperTable5) -> f64, marked: bool| match paper {
+                Some(t) => Cell::Pct(f(&t), marked && !t.s_tri_reachable),
+                None => text("–"),
+            };
+            rows.push(vec![
+                text(run.which.label()),
+                text(arch.name()),
+                Cell::Pct(k.dh2_add, m),
+                Cell::Pct(k.dh2, m),
+                Cell::Pct(k.f_x, false),
+                p(|t| t.dh2_add, true),
+                p(|t| t.dh2, true),
+                p(|t| t.f_x, false),
+                text(k.s_tri_reachable.to_string()),
+            ]);
+        }
+    }
+    Table {
+        caption: "Table 5: KPIs in % (ours, and the paper's for the mixed H2-HEV); ■: S▲ \
+                  (NOx = 0.1·NOx₀) is unreachable and S■ stands in for it"
+            .into(),
+        columns: vec![
+            col("cycle", "cycle", false),
+            col("arch", "arch", false),
+            col("ΔH2_add %", "dh2_add_pct", true),
+            col("ΔH2 %", "dh2_pct", true),
+            col("f_x %", "f_x_pct", true),
+            col("paper ΔH2_add %", "paper_dh2_add_pct", true),
+            col("paper ΔH2 %", "paper_dh2_pct", true),
+            col("paper f_x %", "paper_f_x_pct", true),
+            csv_only(col("S▲ reachable", "s_tri_reachable", false)),
+        ],
+        rows,
+    }
+}
+
+/// The equal-NOx comparisons on WLTC, ours against the paper's.
+pub fn equal_nox_table(res: &PaperResults) -> Table {
+    let run = res.run(PaperCycle::Wltc);
+    let rows = PAPER_COMPARISONS
+        .iter()
+        .map(|&(c, paper)| {
+            let ours = run.and_then(|r| compare(r, c)).unwrap_or(f64::NAN);
+            let note = run
+                .map(|r| {
+                    [c.a, c.b]
+                        .iter()
+                        .filter(|&&a| a != Arch::Base)
+                        .map(
+                            |&a| match (r.equal_nox_clamped(a), r.equal_nox_bracket(a)) {
+                                (true, _) | (_, None) => {
+                                    format!("NOx₀ outside the {a} front: its end is used")
+                                }
+                                (false, Some((lo, hi))) => {
+                                    format!("{a}: between NOx/NOx₀ = {lo:.3} and {hi:.3}")
+                                }
+                            },
+                        )
+                        .collect::<Vec<_>>()
+                        .join("; ")
+                })
+                .unwrap_or_default();
+            vec![
+                text(format!("{} vs {}", c.a, c.b)),
+                Cell::Pct(ours, false),
+                Cell::Pct(paper, false),
+                text(format!("{:+.1}", (ours - paper) * 100.0)),
+                text(note),
+            ]
+        })
+        .collect();
+    Table {
+        caption: "WLTC, equal NOx (S⁻⁻, NOx = NOx₀ read off the fronts): \
+                  relative H2 difference H2_a/H2_b − 1 in %"
+            .into(),
+        columns: vec![
+            col("comparison", "comparison", false),
+            col("ours %", "ours_pct", true),
+            col("paper %", "paper_pct", true),
+            col("ours − paper (pp)", "diff_pp", true),
+            col("S⁻⁻ interpolated", "note", false),
+        ],
+        rows,
+    }
+}
+
+/// Base-vehicle values, mission features and per-hybrid H2 at equal NOx of every cycle.
+pub fn cycles_table(res: &PaperResults) -> Table {
+    let rows = res
+        .runs
+        .iter()
+        .map(|run| {
+            let f = &run.features;
+            let sav = |a: Arch| {
+                run.arch(a).map_or(text("–"), |r| {
+                    Cell::Pct(r.kpis.equal_nox_h2_saving, false)
+                })
+            };
+            vec![
+                text(run.which.label()),
+                text(&run.name),
+                text(format!("{:.0}", f.duration_s)),
+                text(format!("{:.1}", f.distance_m / 1e3)),
+                text(format!("{:.1}", f.mean_speed_kmh)),
+                text(format!("{:.1}", f.elevation_gain_per_km)),
+                text(format!("{:.2}", run.base.h2_kg_per_100km)),
+                text(format!("{:.1}", run.base.nox_mg_per_km)),
+                sav(Arch::Mixed),
+                sav(Arch::Series),
+                sav(Arch::Parallel),
+            ]
+        })
+        .collect();
+    Table {
+        caption: "Cycles, the base vehicle (H2₀, NOx₀) and the H2 saving at equal NOx, \
+                  1 − H2(S⁻⁻)/H2₀ in %"
+            .into(),
+        columns: vec![
+            col("cycle", "cycle", false),
+            col("file", "file", false),
+            col("duration s", "duration_s", true),
+            col("distance km", "distance_km", true),
+            col("mean speed km/h", "mean_speed_kmh", true),
+            col("ascent m/km", "elevation_gain_per_km", true),
+            col("H2₀ kg/100 km", "h2_0_kg_per_100km", true),
+            col("NOx₀ mg/km", "nox_0_mg_per_km", true),
+            col("mixed saving %", "mixed_equal_nox_saving_pct", true),
+            col("series saving %", "series_equal_nox_saving_pct", true),
+            col("parallel saving %", "parallel_equal_nox_saving_pct", true),
+        ],
+        rows,
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Writing the report
+// ---------------------------------------------------------------------------
