@@ -19,11 +19,10 @@
 #   MISSIONS=200       missions to generate
 #   SEED=1             SUMO and demand seed
 #   STUDY_ARCH=mixed   architectures of the study (mixed, series, parallel, a list, or all)
-#   STUDY_GRID="--points 12"
-#                      grid options of the study; the default grid has --points 20,
-#                      which makes the 200-mission study about 12 min on 2 cores.
-#                      Fewer fill points leave S★, S▲ (root finding) and S■ unchanged
-#                      and only thin out the front between them.
+#   STUDY_GRID=""      extra grid options of the study (default: the converged default
+#                      grid). "--points 12" thins out the fill points of the fronts:
+#                      S★, S▲ (root finding) and S■ stay unchanged, the equal-NOx
+#                      value S⁻⁻ gets coarser.
 #   THREADS=0          worker threads (0: one per core)
 #
 # Needs Rust (cargo) and Python >= 3.9 (for the pinned SUMO of scripts/setup.sh).
@@ -33,7 +32,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 MISSIONS="${MISSIONS:-200}"
 SEED="${SEED:-1}"
 STUDY_ARCH="${STUDY_ARCH:-mixed}"
-STUDY_GRID="${STUDY_GRID:---points 12}"
+STUDY_GRID="${STUDY_GRID:-}"
 THREADS="${THREADS:-0}"
 out="results/monaco-200"
 bin="target/release/h2hev"

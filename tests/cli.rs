@@ -343,3 +343,21 @@ fn dpm_benchmark_prints_the_documented_fields() {
         assert!(v.get(k).is_some(), "missing {k}");
     }
 }
+
+#[test]
+fn dp_benchmark_prints_throughput_front_time_and_loop() {
+    let out = h2hev()
+        .args(["bench", "--repeat", "1", "--json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = json(&out.stdout);
+    let number = |k: &str| v[k].as_f64().unwrap_or_else(|| panic!("{k} missing"));
+    assert!(number("transitions_per_s_per_core") > 0.0);
+    assert!(number("front_wall_s") > 0.0);
+    assert!(number("front_points") >= 20.0);
+    // Transitions of one solve: at most SoC points × candidates (the staircase keeps fewer).
+    assert!(number("transitions_per_solve") <= number("soc_points") * number("candidates"));
+    let kernel = v["kernel"].as_str().unwrap();
+    assert!(["avx512", "avx2", "baseline"].contains(&kernel), "{kernel}");
+}

@@ -20,6 +20,8 @@ struct BenchResult {
     arch: Arch,
     repeat: usize,
     threads: usize,
+    /// The copy of the DP hot loop this CPU runs (avx512, avx2, baseline).
+    kernel: &'static str,
     soc_points: usize,
     candidates: usize,
     transitions_per_solve: u64,
@@ -85,6 +87,7 @@ pub fn run(a: BenchArgs) -> Result<ExitCode> {
         arch: Arch::Mixed,
         repeat,
         threads: rayon::current_num_threads(),
+        kernel: h2hev::dp::vector_width(),
         soc_points: h2hev::ocp::soc_grid(&params.battery, &settings.dp)?.len(),
         candidates: set.len(),
         transitions_per_solve: transitions,
@@ -98,8 +101,8 @@ pub fn run(a: BenchArgs) -> Result<ExitCode> {
         print_json(&r)?;
     } else {
         println!(
-            "DP on {} ({}, {} SoC points, {} candidates): {:.3e} transitions/s/core (median of {repeat}, {:.3} s per solve of {:.3e} transitions)",
-            r.cycle, r.arch, r.soc_points, r.candidates, r.transitions_per_s_per_core, r.solve_wall_s, r.transitions_per_solve as f64
+            "DP on {} ({}, {} SoC points, {} candidates, {} loop): {:.3e} transitions/s/core (median of {repeat}, {:.3} s per solve of {:.3e} transitions)",
+            r.cycle, r.arch, r.soc_points, r.candidates, r.kernel, r.transitions_per_s_per_core, r.solve_wall_s, r.transitions_per_solve as f64
         );
         println!(
             "full mixed front with KPIs: {:.3} s median on {} threads ({} points)",

@@ -11,6 +11,20 @@
 use super::problem::{BatchCost, Stage};
 use super::row::{accumulate, Row};
 
+/// The copy of the hot loop this CPU runs: `"avx512"`, `"avx2"` or `"baseline"`.
+pub fn vector_width() -> &'static str {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::is_x86_feature_detected!("avx512f") {
+            return "avx512";
+        }
+        if std::is_x86_feature_detected!("avx2") {
+            return "avx2";
+        }
+    }
+    "baseline"
+}
+
 /// out_i = min_c [g(x_i, c) + Ĩ[J_k+1](f(x_i, c))] for the grid states
 /// `states` = grid points `first..first + states.len()`.
 pub(super) fn min_over_candidates<S: Stage>(

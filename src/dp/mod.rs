@@ -59,6 +59,7 @@ pub use boundary::{solve_with_final_window, Boundary};
 pub use error::DpError;
 pub use forward::ForwardPass;
 pub use grid::StateGrid;
+pub use kernel::vector_width;
 pub use problem::{BatchCost, Problem, Stage, Transition};
 pub use solver::{solve, Conventions, CostToGo, DpOptions, Policy, Solution, Termination};
 
