@@ -350,7 +350,11 @@ fn dp_benchmark_prints_throughput_front_time_and_loop() {
         .args(["bench", "--repeat", "1", "--json"])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v = json(&out.stdout);
     let number = |k: &str| v[k].as_f64().unwrap_or_else(|| panic!("{k} missing"));
     assert!(number("transitions_per_s_per_core") > 0.0);

@@ -11,18 +11,36 @@
 use super::problem::{BatchCost, Stage};
 use super::row::{accumulate, Row};
 
-/// The copy of the hot loop this CPU runs: `"avx512"`, `"avx2"` or `"baseline"`.
-pub fn vector_width() -> &'static str {
+/// The vector units the hot loop is compiled for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Unit {
+    Avx512,
+    Avx2,
+    Baseline,
+}
+
+/// The widest unit this CPU has every feature of (detected once, then cached by std).
+fn unit() -> Unit {
     #[cfg(target_arch = "x86_64")]
     {
-        if std::is_x86_feature_detected!("avx512f") {
-            return "avx512";
+        use std::arch::is_x86_feature_detected as has;
+        if has!("avx512f") && has!("avx512dq") && has!("avx512vl") && has!("avx2") {
+            return Unit::Avx512;
         }
-        if std::is_x86_feature_detected!("avx2") {
-            return "avx2";
+        if has!("avx2") {
+            return Unit::Avx2;
         }
     }
-    "baseline"
+    Unit::Baseline
+}
+
+/// The copy of the hot loop this CPU runs: `"avx512"`, `"avx2"` or `"baseline"`.
+pub fn vector_width() -> &'static str {
+    match unit() {
+        Unit::Avx512 => "avx512",
+        Unit::Avx2 => "avx2",
+        Unit::Baseline => "baseline",
+    }
 }
 
 /// out_i = min_c [g(x_i, c) + Ĩ[J_k+1](f(x_i, c))] for the grid states
@@ -34,43 +52,39 @@ pub(super) fn min_over_candidates<S: Stage>(
     states: &[f64],
     out: &mut [f64],
 ) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::is_x86_feature_detected!("avx512f") {
-            // SAFETY: the CPU supports AVX-512F (checked just above).
-            return unsafe { min_over_candidates_avx512(stage, next, first, states, out) };
-        }
-        if std::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2 (checked just above).
-            return unsafe { min_over_candidates_avx2(stage, next, first, states, out) };
-        }
+    match unit() {
+        // SAFETY: unit() found every feature this copy is compiled with.
+        #[cfg(target_arch = "x86_64")]
+        Unit::Avx512 => unsafe { min_over_candidates_avx512(stage, next, first, states, out) },
+        // SAFETY: as above.
+        #[cfg(target_arch = "x86_64")]
+        Unit::Avx2 => unsafe { min_over_candidates_avx2(stage, next, first, states, out) },
+        _ => min_over_candidates_any(stage, next, first, states, out),
     }
-    min_over_candidates_any(stage, next, first, states, out)
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx512dq,avx512vl,avx2,avx")]
-unsafe fn min_over_candidates_avx512<S: Stage>(
-    stage: &S,
-    next: &Row,
-    first: usize,
-    states: &[f64],
-    out: &mut [f64],
-) {
-    min_over_candidates_any(stage, next, first, states, out)
+/// A copy of [`min_over_candidates_any`] compiled with extra target features.
+macro_rules! compiled_for {
+    ($name:ident, $features:literal) => {
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $features)]
+        unsafe fn $name<S: Stage>(
+            stage: &S,
+            next: &Row,
+            first: usize,
+            states: &[f64],
+            out: &mut [f64],
+        ) {
+            min_over_candidates_any(stage, next, first, states, out)
+        }
+    };
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,avx")]
-unsafe fn min_over_candidates_avx2<S: Stage>(
-    stage: &S,
-    next: &Row,
-    first: usize,
-    states: &[f64],
-    out: &mut [f64],
-) {
-    min_over_candidates_any(stage, next, first, states, out)
-}
+compiled_for!(
+    min_over_candidates_avx512,
+    "avx512f,avx512dq,avx512vl,avx2,avx"
+);
+compiled_for!(min_over_candidates_avx2, "avx2,avx");
 
 /// The loop itself; inlined into each of the feature-specific copies.
 /// Candidate-major order: the inner loops over states have no dependency
@@ -163,13 +177,13 @@ mod tests {
         assert_eq!(bits(&out), bits(&expected), "dispatched loop");
         #[cfg(target_arch = "x86_64")]
         {
-            if std::is_x86_feature_detected!("avx2") {
-                // SAFETY: AVX2 is available (checked just above).
+            if unit() != Unit::Baseline {
+                // SAFETY: AVX2 is available (unit() checked it).
                 unsafe { min_over_candidates_avx2(&stage, &row, first, states, &mut out) };
                 assert_eq!(bits(&out), bits(&expected), "AVX2 loop");
             }
-            if std::is_x86_feature_detected!("avx512f") {
-                // SAFETY: AVX-512F is available (checked just above).
+            if unit() == Unit::Avx512 {
+                // SAFETY: AVX-512F, DQ and VL are available (unit() checked them).
                 unsafe { min_over_candidates_avx512(&stage, &row, first, states, &mut out) };
                 assert_eq!(bits(&out), bits(&expected), "AVX-512 loop");
             }
