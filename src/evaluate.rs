@@ -128,19 +128,6 @@ pub fn evaluate_arch(
     arch: Arch,
     settings: &Settings,
 ) -> Result<ArchResult, EvalError> {
-    evaluate_arch_with(params, mission, base, arch, settings, |_, _| Ok(()))
-}
-
-/// [`evaluate_arch`] with an extra step `refine(input, front)` that may add
-/// points to the front before the KPIs are read off it.
-pub fn evaluate_arch_with(
-    params: &VehicleParams,
-    mission: &Mission,
-    base: &Simulation,
-    arch: Arch,
-    settings: &Settings,
-    refine: impl FnOnce(&SweepInput, &mut Front) -> Result<(), OcpError>,
-) -> Result<ArchResult, EvalError> {
     let t0 = Instant::now();
     let set = candidates(params, mission, arch, &settings.candidates)?;
     let input = SweepInput {
@@ -155,8 +142,7 @@ pub fn evaluate_arch_with(
         arch,
         cause,
     };
-    let mut front = compute_front(&input, &settings.sweep).map_err(ocp)?;
-    refine(&input, &mut front).map_err(ocp)?;
+    let front = compute_front(&input, &settings.sweep).map_err(ocp)?;
     let kpis = Kpis::new(&front, base.h2_g, base.nox_g);
     Ok(ArchResult {
         arch,

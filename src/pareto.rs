@@ -1,7 +1,8 @@
 //! The H2–NOx Pareto front of one architecture on one mission: a sweep of
 //! the NOx weight λ_N whose range is found automatically, and the special
 //! calibrations S★ (λ_N = 0), S■ (least NOx), S▲ (NOx = 0.1·NOx₀, by root
-//! finding on λ_N) and S⁻⁻ (NOx = NOx₀, read off the front) of MODEL.md §8.
+//! finding on λ_N) and S⁻⁻ (NOx = NOx₀, read off the front after bisection
+//! on λ_N has put a point near NOx₀) of MODEL.md §8.
 
 use crate::components::Battery;
 use crate::ocp::{solve_weight, DpSettings, OcpError, OperatingPoint};
@@ -23,6 +24,10 @@ pub struct SweepSettings {
     pub max_root_iterations: usize,
     /// S▲ target as a share of NOx₀ (0.1: 90 % less than base).
     pub s_tri_nox_share: f64,
+    /// S⁻⁻: points are added near NOx₀ until one lies within this share of it.
+    pub equal_nox_tolerance: f64,
+    /// S⁻⁻: most weights solved for that.
+    pub equal_nox_max_refinements: usize,
 }
 
 impl Default for SweepSettings {
@@ -33,6 +38,8 @@ impl Default for SweepSettings {
             target_tolerance: 0.01,
             max_root_iterations: 12,
             s_tri_nox_share: 0.1,
+            equal_nox_tolerance: 0.05,
+            equal_nox_max_refinements: 8,
         }
     }
 }
@@ -80,7 +87,8 @@ impl SweepInput<'_> {
 }
 
 /// Computes the front: λ_N = 0, a ×4 ladder around λ_ref = H2★/NOx★ until
-/// NOx stops falling, log-spaced fill points up to `min_points`, then S▲.
+/// NOx stops falling, log-spaced fill points up to `min_points`, then S▲
+/// and the points near NOx₀ for S⁻⁻ ([`refine_at_nox`]).
 pub fn compute_front(input: &SweepInput, s: &SweepSettings) -> Result<Front, OcpError> {
     let star = solve_weight(input.set, input.battery, input.dt, input.dp, 0.0)?;
     let lambda_ref = star.h2_g / star.nox_g.max(1e-12);
@@ -118,7 +126,66 @@ pub fn compute_front(input: &SweepInput, s: &SweepSettings) -> Result<Front, Ocp
     if reachable {
         find_triangle(input, s, &mut front, target)?;
     }
+    refine_at_nox(
+        input,
+        &mut front,
+        input.nox_0_g,
+        s.equal_nox_tolerance,
+        s.equal_nox_max_refinements,
+    )?;
     Ok(front)
+}
+
+/// Adds points to a front near NOx = `target` by bisection on log λ_N
+/// between the two neighbouring weights whose NOx brackets the target, until
+/// a point lies within `tol`·target, the weights are within 0.1 % of each
+/// other (NOx jumps there: the front has a gap that no weight reaches), or
+/// `max_iter` weights were solved. S⁻⁻ is read off the front by linear
+/// interpolation, which overestimates H2 across a wide gap of a convex
+/// front; the default sweep spaces weights by λ_N, not by NOx, and can
+/// leave such a gap around NOx₀. Returns the number of points added.
+pub fn refine_at_nox(
+    input: &SweepInput,
+    front: &mut Front,
+    target: f64,
+    tol: f64,
+    max_iter: usize,
+) -> Result<usize, OcpError> {
+    let tri_weight = front.triangle.map(|i| front.points[i].weight);
+    let mut added = 0;
+    while added < max_iter {
+        let pts = &front.points;
+        if pts.iter().any(|p| (p.nox_g - target).abs() <= tol * target) {
+            break;
+        }
+        let Some(i) = (1..pts.len()).find(|&i| pts[i - 1].nox_g > target && pts[i].nox_g <= target)
+        else {
+            break;
+        };
+        let (a, b) = (pts[i - 1].weight, pts[i].weight);
+        if a > 0.0 && b / a < 1.001 {
+            break;
+        }
+        let w = if a > 0.0 { (a * b).sqrt() } else { b / 4.0 };
+        let p = solve_weight(input.set, input.battery, input.dt, input.dp, w)?;
+        front.points.push(p);
+        front.points.sort_by(|x, y| x.weight.total_cmp(&y.weight));
+        added += 1;
+    }
+    if added > 0 {
+        let pts = &front.points;
+        front.star = 0;
+        front.square = (0..pts.len())
+            .min_by(|&x, &y| {
+                pts[x]
+                    .nox_g
+                    .total_cmp(&pts[y].nox_g)
+                    .then(pts[x].h2_g.total_cmp(&pts[y].h2_g))
+            })
+            .unwrap_or(0);
+        front.triangle = tri_weight.and_then(|w| pts.iter().position(|p| p.weight == w));
+    }
+    Ok(added)
 }
 
 fn sort_by_weight(points: &mut [OperatingPoint]) {

@@ -281,10 +281,11 @@ pub fn render_readme(
          neighbouring computed points (`Kpis::h2_equal_nox_g`); the base vehicle's value is \
          H2₀. The sweep spaces the weights λ_N evenly in log λ_N, not in NOx, so before reading \
          S⁻⁻ each front is refined by bisection on log λ_N until a point lies within \
-         {:.0} % of NOx₀ (at most {} extra weights; `h2hev::paper::refine_at_nox`); the last \
-         column gives the two points used. CSV: [equal_nox_wltc.csv](equal_nox_wltc.csv).\n",
-        EQUAL_NOX_TOLERANCE * 100.0,
-        EQUAL_NOX_MAX_REFINEMENTS
+         {:.0} % of NOx₀ (at most {} extra weights; `h2hev::pareto::refine_at_nox`, as in \
+         every `front` and `study`); the last column gives the two points used. CSV: \
+         [equal_nox_wltc.csv](equal_nox_wltc.csv).\n",
+        s.sweep.equal_nox_tolerance * 100.0,
+        s.sweep.equal_nox_max_refinements
     );
     let _ = writeln!(o, "## Table 5\n");
     let _ = writeln!(o, "{}", table5.render(Format::Markdown));

@@ -3,12 +3,12 @@
 
 use super::*;
 use crate::cycle::{standard, Cycle, CycleError};
-use crate::evaluate::{evaluate_arch_with, ArchResult, EvalError, Settings};
+use crate::evaluate::{evaluate_arch, ArchResult, Settings};
 use crate::mission::{Features, Mission};
-use crate::ocp::{solve_weight, OcpError};
-use crate::pareto::{pareto_points, Front, SweepInput};
+
+use crate::pareto::pareto_points;
 use crate::simulate::simulate_base;
-use crate::simulate::Simulation;
+
 use crate::study::fnv1a64_hex;
 use crate::vehicle::{Arch, VehicleParams};
 use rayon::prelude::*;
@@ -123,84 +123,6 @@ pub fn paper_cycles(urban: Cycle) -> Result<Vec<(PaperCycle, Cycle)>, CycleError
     ])
 }
 
-/// S⁻⁻ is accepted when a solved point has NOx within this share of NOx₀.
-pub const EQUAL_NOX_TOLERANCE: f64 = 0.05;
-/// Most extra weights solved to bracket NOx₀ (each halves the log-λ_N gap).
-pub const EQUAL_NOX_MAX_REFINEMENTS: usize = 8;
-
-/// Adds points to a front near NOx = `target` by bisection on log λ_N
-/// between the two neighbouring weights whose NOx brackets the target, until
-/// a point lies within `tol`·target, the weights are within 0.1 % of each
-/// other (NOx jumps there: the front has a gap that no weight reaches), or
-/// `max_iter` weights were solved. S⁻⁻ is read off the front by linear
-/// interpolation, which overestimates H2 across a wide gap of a convex
-/// front; the default sweep spaces weights by λ_N, not by NOx, and can
-/// leave such a gap around NOx₀. Returns the number of points added.
-pub fn refine_at_nox(
-    input: &SweepInput,
-    front: &mut Front,
-    target: f64,
-    tol: f64,
-    max_iter: usize,
-) -> Result<usize, OcpError> {
-    let tri_weight = front.triangle.map(|i| front.points[i].weight);
-    let mut added = 0;
-    while added < max_iter {
-        let pts = &front.points;
-        if pts.iter().any(|p| (p.nox_g - target).abs() <= tol * target) {
-            break;
-        }
-        let Some(i) = (1..pts.len()).find(|&i| pts[i - 1].nox_g > target && pts[i].nox_g <= target)
-        else {
-            break;
-        };
-        let (a, b) = (pts[i - 1].weight, pts[i].weight);
-        if a > 0.0 && b / a < 1.001 {
-            break;
-        }
-        let w = if a > 0.0 { (a * b).sqrt() } else { b / 4.0 };
-        let p = solve_weight(input.set, input.battery, input.dt, input.dp, w)?;
-        front.points.push(p);
-        front.points.sort_by(|x, y| x.weight.total_cmp(&y.weight));
-        added += 1;
-    }
-    if added > 0 {
-        let pts = &front.points;
-        front.star = 0;
-        front.square = (0..pts.len())
-            .min_by(|&x, &y| {
-                pts[x]
-                    .nox_g
-                    .total_cmp(&pts[y].nox_g)
-                    .then(pts[x].h2_g.total_cmp(&pts[y].h2_g))
-            })
-            .unwrap_or(0);
-        front.triangle = tri_weight.and_then(|w| pts.iter().position(|p| p.weight == w));
-    }
-    Ok(added)
-}
-
-/// [`crate::evaluate::evaluate_arch`] plus [`refine_at_nox`] at NOx₀, so that
-/// S⁻⁻ (the equal-NOx comparisons) is read between close points.
-pub fn evaluate_refined(
-    params: &VehicleParams,
-    mission: &Mission,
-    base: &Simulation,
-    arch: Arch,
-    settings: &Settings,
-) -> Result<ArchResult, EvalError> {
-    evaluate_arch_with(params, mission, base, arch, settings, |input, front| {
-        refine_at_nox(
-            input,
-            front,
-            base.nox_g,
-            EQUAL_NOX_TOLERANCE,
-            EQUAL_NOX_MAX_REFINEMENTS,
-        )
-        .map(|_| ())
-    })
-}
-
 /// Evaluates the base vehicle and the three hybrids on one cycle.
 pub fn run_cycle(
     params: &VehicleParams,
@@ -215,7 +137,7 @@ pub fn run_cycle(
     // one front is sequential, so this is what keeps both cores busy).
     let archs = Arch::HYBRIDS
         .par_iter()
-        .map(|&a| evaluate_refined(params, &mission, &base, a, settings))
+        .map(|&a| evaluate_arch(params, &mission, &base, a, settings))
         .collect::<Result<Vec<_>, _>>()?;
     Ok(CycleRun {
         which,
