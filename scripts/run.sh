@@ -21,8 +21,8 @@
 #   STUDY_ARCH=mixed   architectures of the study (mixed, series, parallel, a list, or all)
 #   STUDY_GRID=""      extra grid options of the study (default: the converged default
 #                      grid). "--points 12" thins out the fill points of the fronts:
-#                      S★, S▲ (root finding) and S■ stay unchanged, the equal-NOx
-#                      value S⁻⁻ gets coarser.
+#                      S★, S▲ and S⁻⁻ (each by its own root finding) and S■ stay
+#                      unchanged.
 #   THREADS=0          worker threads (0: one per core)
 #
 # Needs Rust (cargo) and Python >= 3.9 (for the pinned SUMO of scripts/setup.sh).
