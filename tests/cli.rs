@@ -19,6 +19,18 @@ fn json(out: &[u8]) -> serde_json::Value {
     serde_json::from_slice(out).unwrap()
 }
 
+/// Runs the command, which must succeed (else its stderr is shown), and
+/// parses its stdout as JSON.
+fn success_json(cmd: &mut Command) -> serde_json::Value {
+    let out = cmd.output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    json(&out.stdout)
+}
+
 #[test]
 fn standard_cycles_are_written_deterministically() {
     let (a, b) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
@@ -90,17 +102,7 @@ fn simulate_base_json_has_the_documented_fields() {
 fn mission_json_has_the_documented_fields() {
     let d = tempfile::tempdir().unwrap();
     let f = write(d.path(), "hill.csv", "# source: test\ntime_s,speed_kmh,altitude_m\n0,0,100\n1,10,100.2\n2,20,100.8\n3,20,101.9\n4,10,102.5\n5,0,102.6\n");
-    let out = h2hev()
-        .args(["mission", "--json"])
-        .arg(&f)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v = json(&out.stdout);
+    let v = success_json(h2hev().args(["mission", "--json"]).arg(&f));
     for k in [
         "duration_s",
         "distance_m",
@@ -229,18 +231,13 @@ fn measured_fuel_map_is_loaded_and_bad_map_is_explained() {
         csv.push('\n');
     }
     write(d.path(), "fuel.csv", &csv);
-    let out = h2hev()
-        .args(["simulate", "--json", "--vehicle"])
-        .arg(&mv)
-        .arg(d.path().join("wltc_class3b.csv"))
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let v = success_json(
+        h2hev()
+            .args(["simulate", "--json", "--vehicle"])
+            .arg(&mv)
+            .arg(d.path().join("wltc_class3b.csv")),
     );
-    assert!(json(&out.stdout)["h2_g"].as_f64().unwrap() > 0.0);
+    assert!(v["h2_g"].as_f64().unwrap() > 0.0);
     write(
         d.path(),
         "fuel.csv",
@@ -346,16 +343,7 @@ fn dpm_benchmark_prints_the_documented_fields() {
 
 #[test]
 fn dp_benchmark_prints_throughput_front_time_and_loop() {
-    let out = h2hev()
-        .args(["bench", "--repeat", "1", "--json"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v = json(&out.stdout);
+    let v = success_json(h2hev().args(["bench", "--repeat", "1", "--json"]));
     let number = |k: &str| v[k].as_f64().unwrap_or_else(|| panic!("{k} missing"));
     assert!(number("transitions_per_s_per_core") > 0.0);
     assert!(number("front_wall_s") > 0.0);
