@@ -296,15 +296,24 @@ fn draw_tradeoff(path: &Path, title: &str, series: &[FrontSeries]) -> DrawResult
         .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
         .label("S■: least NOx")
         .legend(move |(x, y)| Rectangle::new([(x + 6, y - 5), (x + 16, y + 5)], k.filled()));
+    draw_legend(&mut chart, 0.9)?;
+    root.present()?;
+    Ok(())
+}
+
+/// The legend of every chart: upper right, on a translucent white box.
+fn draw_legend<'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, SVGBackend<'a>, CT>,
+    background: f64,
+) -> DrawResult {
     chart
         .configure_series_labels()
         .position(SeriesLabelPosition::UpperRight)
         .label_font((FONT, 15))
-        .background_style(WHITE.mix(0.9))
+        .background_style(WHITE.mix(background))
         .border_style(BLACK.mix(0.4))
         .margin(10)
         .draw()?;
-    root.present()?;
     Ok(())
 }
 
@@ -391,14 +400,7 @@ fn draw_histogram(
                 Rectangle::new([(x, y - 6), (x + 18, y + 6)], col.mix(0.8).filled())
             });
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .label_font((FONT, 15))
-        .background_style(WHITE.mix(0.9))
-        .border_style(BLACK.mix(0.4))
-        .margin(10)
-        .draw()?;
+    draw_legend(&mut chart, 0.9)?;
     root.present()?;
     Ok(())
 }
@@ -469,14 +471,7 @@ fn draw_scatter(
             .label(arch.name())
             .legend(move |(x, y)| Circle::new((x + 9, y), 5, c.filled()));
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .label_font((FONT, 15))
-        .background_style(WHITE.mix(0.9))
-        .border_style(BLACK.mix(0.4))
-        .margin(10)
-        .draw()?;
+    draw_legend(&mut chart, 0.9)?;
     root.present()?;
     Ok(())
 }
@@ -670,14 +665,7 @@ fn draw_engine_map(path: &Path, engine: &Engine, title: &str, sets: &[PointSet])
                 });
         }
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .label_font((FONT, 15))
-        .background_style(WHITE.mix(0.92))
-        .border_style(BLACK.mix(0.4))
-        .margin(10)
-        .draw()?;
+    draw_legend(&mut chart, 0.92)?;
     draw_colour_bar(&bar, lo, hi)?;
     root.present()?;
     Ok(())
