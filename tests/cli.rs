@@ -1,13 +1,12 @@
 //! End-to-end tests of the command line.
 
+mod common;
+
 use assert_cmd::Command;
+use common::{h2hev, COARSE_GRID};
 use predicates::prelude::*;
 use predicates::str::contains;
 use std::path::Path;
-
-fn h2hev() -> Command {
-    Command::cargo_bin("h2hev").unwrap()
-}
 
 fn write(dir: &Path, name: &str, text: &str) -> std::path::PathBuf {
     let p = dir.join(name);
@@ -17,6 +16,23 @@ fn write(dir: &Path, name: &str, text: &str) -> std::path::PathBuf {
 
 fn json(out: &[u8]) -> serde_json::Value {
     serde_json::from_slice(out).unwrap()
+}
+
+/// Writes the standard cycles and the default vehicle file (`v.toml`) into
+/// `dir`; returns the vehicle file's path.
+fn standard_cycles_and_vehicle(dir: &Path) -> std::path::PathBuf {
+    h2hev()
+        .args(["cycles", "standard", "--out"])
+        .arg(dir)
+        .assert()
+        .success();
+    let v = dir.join("v.toml");
+    h2hev()
+        .args(["vehicle", "dump", "--out"])
+        .arg(&v)
+        .assert()
+        .success();
+    v
 }
 
 /// Runs the command, which must succeed (else its stderr is shown), and
@@ -165,17 +181,7 @@ fn vehicle_dump_round_trips_and_bad_toml_is_explained() {
 #[test]
 fn edited_vehicle_file_changes_the_result() {
     let d = tempfile::tempdir().unwrap();
-    h2hev()
-        .args(["cycles", "standard", "--out"])
-        .arg(d.path())
-        .assert()
-        .success();
-    let v = d.path().join("v.toml");
-    h2hev()
-        .args(["vehicle", "dump", "--out"])
-        .arg(&v)
-        .assert()
-        .success();
+    let v = standard_cycles_and_vehicle(d.path());
     let heavy = std::fs::read_to_string(&v)
         .unwrap()
         .replace("base_kg = 1300.0", "base_kg = 1600.0");
@@ -200,17 +206,7 @@ fn edited_vehicle_file_changes_the_result() {
 #[test]
 fn measured_fuel_map_is_loaded_and_bad_map_is_explained() {
     let d = tempfile::tempdir().unwrap();
-    h2hev()
-        .args(["cycles", "standard", "--out"])
-        .arg(d.path())
-        .assert()
-        .success();
-    let v = d.path().join("v.toml");
-    h2hev()
-        .args(["vehicle", "dump", "--out"])
-        .arg(&v)
-        .assert()
-        .success();
+    let v = standard_cycles_and_vehicle(d.path());
     let toml = std::fs::read_to_string(&v)
         .unwrap()
         .replace("[engine]", "[engine]\nfuel_map_csv = \"fuel.csv\"");
@@ -268,32 +264,14 @@ fn front_json_has_the_documented_fields_and_csv_is_written() {
     }
     let f = write(d.path(), "short.csv", &csv);
     let out_dir = d.path().join("fronts");
-    let out = h2hev()
-        .args([
-            "front",
-            "--arch",
-            "mixed",
-            "--json",
-            "--soc-step",
-            "0.005",
-            "--torque-steps",
-            "8",
-            "--speed-steps",
-            "5",
-            "--split-steps",
-            "3",
-            "--out",
-        ])
-        .arg(&out_dir)
-        .arg(&f)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let v = success_json(
+        h2hev()
+            .args(["front", "--arch", "mixed", "--json"])
+            .args(COARSE_GRID)
+            .arg("--out")
+            .arg(&out_dir)
+            .arg(&f),
     );
-    let v = json(&out.stdout);
     for k in [
         "arch",
         "h2_0_g",

@@ -1,26 +1,10 @@
 //! `h2hev paper` on a coarse grid: the report has Table 5's four cycles for
 //! every hybrid, the equal-NOx comparisons, the CSV files and the plots.
 
-use assert_cmd::Command;
+mod common;
+
+use common::{h2hev, COARSE_GRID, FEW_POINTS};
 use predicates::str::contains;
-
-/// Coarse grid: fast; the numbers are not the point here.
-const COARSE: [&str; 10] = [
-    "--soc-step",
-    "0.005",
-    "--torque-steps",
-    "8",
-    "--speed-steps",
-    "5",
-    "--split-steps",
-    "3",
-    "--points",
-    "5",
-];
-
-fn h2hev() -> Command {
-    Command::cargo_bin("h2hev").expect("the binary is built")
-}
 
 #[test]
 fn paper_writes_the_report_with_table5_rows_and_plots() {
@@ -30,7 +14,8 @@ fn paper_writes_the_report_with_table5_rows_and_plots() {
         .arg("paper")
         .arg("--out")
         .arg(&out)
-        .args(COARSE)
+        .args(COARSE_GRID)
+        .args(FEW_POINTS)
         .assert()
         .success();
     let readme = std::fs::read_to_string(out.join("README.md")).unwrap();

@@ -1,25 +1,13 @@
 //! `h2hev study` and `h2hev table`: resumable, shardable, thread-count
 //! independent bulk runs, failures reported, tables from known rows.
 
-use assert_cmd::Command;
+mod common;
+
+use common::{h2hev, COARSE_GRID, FEW_POINTS};
 use h2hev::cycle::Cycle;
 use predicates::str::contains;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
-
-/// Coarse grid: fast and good enough to exercise the bookkeeping.
-const COARSE: [&str; 10] = [
-    "--soc-step",
-    "0.005",
-    "--torque-steps",
-    "8",
-    "--speed-steps",
-    "5",
-    "--split-steps",
-    "3",
-    "--points",
-    "5",
-];
 
 /// A trapezoid-speed mission: for each peak, accelerate, hold, brake, stand.
 fn write_cycle(dir: &Path, name: &str, peaks: &[f64], hold: usize, slope: f64, network: &str) {
@@ -86,17 +74,14 @@ fn mission_set(dir: &Path, n: usize) {
     }
 }
 
-fn h2hev() -> Command {
-    Command::cargo_bin("h2hev").unwrap()
-}
-
 fn study(inputs: &[&Path], out: &Path, extra: &[&str]) -> assert_cmd::assert::Assert {
     let mut c = h2hev();
     c.arg("study")
         .args(inputs)
         .arg("--out")
         .arg(out)
-        .args(COARSE)
+        .args(COARSE_GRID)
+        .args(FEW_POINTS)
         .args(extra);
     c.assert()
 }
@@ -110,7 +95,7 @@ fn interrupted_study_resumed_equals_an_uninterrupted_run_byte_for_byte() {
     let tmp = tempfile::tempdir().unwrap();
     let set = tmp.path().join("set");
     mission_set(&set, 12);
-    // A finer grid than COARSE so that the run lasts long enough to be interrupted.
+    // A finer grid than COARSE_GRID so that the run lasts long enough to be interrupted.
     let grid = [
         "--soc-step",
         "0.002",
@@ -224,7 +209,8 @@ fn interrupted_study_resumed_equals_an_uninterrupted_run_byte_for_byte() {
         .arg(&set)
         .arg("--out")
         .arg(&part)
-        .args(COARSE)
+        .args(COARSE_GRID)
+        .args(FEW_POINTS)
         .arg("--resume")
         .assert()
         .failure()
@@ -486,7 +472,8 @@ fn plots_of_a_study_are_written() {
         .arg(set.join("m01.csv"))
         .arg("--out")
         .arg(&eng)
-        .args(COARSE)
+        .args(COARSE_GRID)
+        .args(FEW_POINTS)
         .assert()
         .success();
     assert!(read(&eng).contains("full load"));
