@@ -6,6 +6,7 @@ use crate::components::Engine;
 use crate::pareto::{pareto_points, Front};
 use crate::vehicle::candidates::CandidateSet;
 use crate::vehicle::Arch;
+use plotters::chart::MeshStyle;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::full_palette;
@@ -228,17 +229,16 @@ fn draw_tradeoff(path: &Path, title: &str, series: &[FrontSeries]) -> DrawResult
         .x_label_area_size(55)
         .y_label_area_size(75)
         .build_cartesian_2d((x0..x1).log_scale(), y0..y1)?;
-    chart
-        .configure_mesh()
-        .x_desc("NOx / NOx₀ (–, log scale)")
-        .y_desc("H2 / H2₀ (–)")
-        .x_label_formatter(&|x| fmt_tick(*x))
-        .y_label_formatter(&|y| format!("{y:.2}"))
-        .label_style((FONT, 16))
-        .axis_desc_style((FONT, 18))
-        .light_line_style(WHITE.mix(0.0))
-        .bold_line_style(BLACK.mix(0.12))
-        .draw()?;
+    house_mesh(
+        chart
+            .configure_mesh()
+            .x_desc("NOx / NOx₀ (–, log scale)")
+            .y_desc("H2 / H2₀ (–)")
+            .x_label_formatter(&|x| fmt_tick(*x))
+            .y_label_formatter(&|y| format!("{y:.2}")),
+        0.12,
+    )
+    .draw()?;
     chart
         .draw_series(DashedLineSeries::new(
             vec![(0.1, y0), (0.1, y1)],
@@ -299,6 +299,18 @@ fn draw_tradeoff(path: &Path, title: &str, series: &[FrontSeries]) -> DrawResult
     draw_legend(&mut chart, 0.9)?;
     root.present()?;
     Ok(())
+}
+
+/// The axes of every chart: fonts, no minor grid, a light major grid
+/// (`bold` its opacity).
+fn house_mesh<'m, 'a, 'b, X: Ranged, Y: Ranged>(
+    mesh: &'m mut MeshStyle<'a, 'b, X, Y, SVGBackend<'a>>,
+    bold: f64,
+) -> &'m mut MeshStyle<'a, 'b, X, Y, SVGBackend<'a>> {
+    mesh.label_style((FONT, 16))
+        .axis_desc_style((FONT, 18))
+        .light_line_style(WHITE.mix(0.0))
+        .bold_line_style(BLACK.mix(bold))
 }
 
 /// The legend of every chart: upper right, on a translucent white box.
@@ -371,16 +383,15 @@ fn draw_histogram(
         .x_label_area_size(55)
         .y_label_area_size(70)
         .build_cartesian_2d(lo..hi, 0u32..(ymax + ymax / 5 + 1))?;
-    chart
-        .configure_mesh()
-        .x_desc(x_label)
-        .y_desc("missions")
-        .x_label_formatter(&|x| fmt_tick(*x))
-        .label_style((FONT, 16))
-        .axis_desc_style((FONT, 18))
-        .light_line_style(WHITE.mix(0.0))
-        .bold_line_style(BLACK.mix(0.12))
-        .draw()?;
+    house_mesh(
+        chart
+            .configure_mesh()
+            .x_desc(x_label)
+            .y_desc("missions")
+            .x_label_formatter(&|x| fmt_tick(*x)),
+        0.12,
+    )
+    .draw()?;
     // Bars side by side within each bin, one slot per group.
     let k = groups.len().max(1) as f64;
     let slot = w * 0.9 / k;
@@ -452,17 +463,16 @@ fn draw_scatter(
         .x_label_area_size(55)
         .y_label_area_size(75)
         .build_cartesian_2d(x0..x1, y0..y1)?;
-    chart
-        .configure_mesh()
-        .x_desc(x_label)
-        .y_desc(y_label)
-        .x_label_formatter(&|x| fmt_tick(*x))
-        .y_label_formatter(&|y| fmt_tick(*y))
-        .label_style((FONT, 16))
-        .axis_desc_style((FONT, 18))
-        .light_line_style(WHITE.mix(0.0))
-        .bold_line_style(BLACK.mix(0.12))
-        .draw()?;
+    house_mesh(
+        chart
+            .configure_mesh()
+            .x_desc(x_label)
+            .y_desc(y_label)
+            .x_label_formatter(&|x| fmt_tick(*x))
+            .y_label_formatter(&|y| fmt_tick(*y)),
+        0.12,
+    )
+    .draw()?;
     chart.draw_series(LineSeries::new([(x0, 0.0), (x1, 0.0)], BLACK.mix(0.4)))?;
     for (arch, pts) in groups {
         let c = arch_color(*arch);
@@ -573,17 +583,16 @@ fn draw_engine_map(path: &Path, engine: &Engine, title: &str, sets: &[PointSet])
         .x_label_area_size(55)
         .y_label_area_size(70)
         .build_cartesian_2d(w0..w1, 0.0..t1)?;
-    chart
-        .configure_mesh()
-        .x_desc("engine speed ω_e (rad/s)")
-        .y_desc("engine torque T_e (Nm)")
-        .x_label_formatter(&|x| format!("{x:.0}"))
-        .y_label_formatter(&|y| format!("{y:.0}"))
-        .label_style((FONT, 16))
-        .axis_desc_style((FONT, 18))
-        .light_line_style(WHITE.mix(0.0))
-        .bold_line_style(BLACK.mix(0.0))
-        .draw()?;
+    house_mesh(
+        chart
+            .configure_mesh()
+            .x_desc("engine speed ω_e (rad/s)")
+            .y_desc("engine torque T_e (Nm)")
+            .x_label_formatter(&|x| format!("{x:.0}"))
+            .y_label_formatter(&|y| format!("{y:.0}")),
+        0.0,
+    )
+    .draw()?;
     chart.draw_series(cells.iter().map(|&(i, j, v)| {
         let x = w0 + i as f64 * dw;
         let y = j as f64 * dtq;
