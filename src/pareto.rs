@@ -63,6 +63,18 @@ pub struct Front {
     pub triangle_reachable: bool,
 }
 
+impl Front {
+    /// Adds a solved point, keeping the points by weight and S★, S■ and S▲
+    /// on the same points (S★, λ_N = 0, stays first).
+    fn insert(&mut self, p: OperatingPoint) {
+        let tri_weight = self.triangle.map(|i| self.points[i].weight);
+        self.points.push(p);
+        sort_by_weight(&mut self.points);
+        self.square = argmin_nox(&self.points);
+        self.triangle = tri_weight.and_then(|w| self.points.iter().position(|q| q.weight == w));
+    }
+}
+
 /// Mission-level context for a sweep.
 pub struct SweepInput<'a> {
     /// Candidates of the architecture.
@@ -151,7 +163,6 @@ pub fn refine_at_nox(
     tol: f64,
     max_iter: usize,
 ) -> Result<usize, OcpError> {
-    let tri_weight = front.triangle.map(|i| front.points[i].weight);
     let mut added = 0;
     while added < max_iter {
         let pts = &front.points;
@@ -167,23 +178,8 @@ pub fn refine_at_nox(
             break;
         }
         let w = if a > 0.0 { (a * b).sqrt() } else { b / 4.0 };
-        let p = solve_weight(input.set, input.battery, input.dt, input.dp, w)?;
-        front.points.push(p);
-        front.points.sort_by(|x, y| x.weight.total_cmp(&y.weight));
+        front.insert(solve_weight(input.set, input.battery, input.dt, input.dp, w)?);
         added += 1;
-    }
-    if added > 0 {
-        let pts = &front.points;
-        front.star = 0;
-        front.square = (0..pts.len())
-            .min_by(|&x, &y| {
-                pts[x]
-                    .nox_g
-                    .total_cmp(&pts[y].nox_g)
-                    .then(pts[x].h2_g.total_cmp(&pts[y].h2_g))
-            })
-            .unwrap_or(0);
-        front.triangle = tri_weight.and_then(|w| pts.iter().position(|p| p.weight == w));
     }
     Ok(added)
 }
@@ -244,10 +240,7 @@ fn find_triangle(
         }
         let f = ((pa.nox_g - target) / (pa.nox_g - pb.nox_g)).clamp(0.05, 0.95);
         let w = (la + f * (lb - la)).exp();
-        let p = solve_weight(input.set, input.battery, input.dt, input.dp, w)?;
-        front.points.push(p);
-        sort_by_weight(&mut front.points);
-        front.square = argmin_nox(&front.points);
+        front.insert(solve_weight(input.set, input.battery, input.dt, input.dp, w)?);
     }
     let (h2, nox) = interpolate_at_nox(&front.points, target);
     front.triangle_h2_g = h2;
