@@ -178,7 +178,13 @@ pub fn refine_at_nox(
             break;
         }
         let w = if a > 0.0 { (a * b).sqrt() } else { b / 4.0 };
-        front.insert(solve_weight(input.set, input.battery, input.dt, input.dp, w)?);
+        front.insert(solve_weight(
+            input.set,
+            input.battery,
+            input.dt,
+            input.dp,
+            w,
+        )?);
         added += 1;
     }
     Ok(added)
@@ -240,7 +246,13 @@ fn find_triangle(
         }
         let f = ((pa.nox_g - target) / (pa.nox_g - pb.nox_g)).clamp(0.05, 0.95);
         let w = (la + f * (lb - la)).exp();
-        front.insert(solve_weight(input.set, input.battery, input.dt, input.dp, w)?);
+        front.insert(solve_weight(
+            input.set,
+            input.battery,
+            input.dt,
+            input.dp,
+            w,
+        )?);
     }
     let (h2, nox) = interpolate_at_nox(&front.points, target);
     front.triangle_h2_g = h2;

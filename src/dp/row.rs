@@ -12,15 +12,15 @@ use super::grid::StateGrid;
 /// [x_l, x_h] without a branch.
 pub(super) struct Row {
     /// The adjusted cost-to-go on the grid points.
-    pub(super) values: Vec<f64>,
+    values: Vec<f64>,
     /// The feasible interval and the cost-to-go on its ends.
-    pub(super) bound: Boundary,
+    bound: Boundary,
     /// First grid point.
-    pub(super) lo: f64,
+    lo: f64,
     /// 1 / grid step.
-    pub(super) inv_step: f64,
+    inv_step: f64,
     /// Index of the last cell (number of grid points − 2).
-    pub(super) last: usize,
+    last: usize,
 }
 
 impl Row {
@@ -67,7 +67,7 @@ impl Row {
 
     /// The grid cell of x (index of its lower grid point).
     #[inline(always)]
-    pub(super) fn cell(&self, x: f64) -> usize {
+    fn cell(&self, x: f64) -> usize {
         ((((x - self.lo) * self.inv_step).max(0.0)) as usize).min(self.last)
     }
 
