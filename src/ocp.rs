@@ -11,9 +11,14 @@
 //! Per weight, the stage candidates are reduced once to the staircase that
 //! can be optimal: sorted by P_b, a candidate is kept only if its weighted
 //! cost is below that of every candidate that charges more.
+//!
+//! Several weights are solved together as a [`WeightedFamily`]: the SoC
+//! step of a candidate does not depend on λ_N, so the backward pass computes
+//! it once for all of them ([`dp::family`]); each weight's result is
+//! bit-identical to its own solve.
 
 use crate::components::Battery;
-use crate::dp::{self, BatchCost, Problem, StateGrid, Transition};
+use crate::dp::{self, BatchCost, Family, Problem, SharedStage, StateGrid, Transition};
 use crate::vehicle::candidates::CandidateSet;
 use serde::{Deserialize, Serialize};
 
@@ -76,6 +81,36 @@ impl BatteryStep {
         }
         Some(soc - i * self.dt_over_q)
     }
+
+    /// Branch-free [`BatteryStep::next`] of every power at one SoC, NaN where
+    /// infeasible (the same operations, so the same bits).
+    #[inline(always)]
+    fn next_from(&self, soc: f64, powers: &[f64], next: &mut [f64]) {
+        let v = self.alpha * soc + self.beta;
+        for (&p, n) in powers.iter().zip(next.iter_mut()) {
+            let disc = v * v - self.four_r * p;
+            let i = (v - disc.max(0.0).sqrt()) * self.inv_two_r;
+            let ok = disc >= 0.0 && i >= self.i_min && i <= self.i_max;
+            *n = if ok {
+                soc - i * self.dt_over_q
+            } else {
+                f64::NAN
+            };
+        }
+    }
+
+    /// Branch-free batch of [`BatteryStep::next`] for one power, NaN where
+    /// infeasible (the same operations, so the same bits).
+    #[inline(always)]
+    fn next_batch(&self, p: f64, states: &[f64], next: &mut [f64]) {
+        for (x, n) in states.iter().zip(next.iter_mut()) {
+            let v = self.alpha * x + self.beta;
+            let disc = v * v - self.four_r * p;
+            let i = (v - disc.max(0.0).sqrt()) * self.inv_two_r;
+            let ok = disc >= 0.0 && i >= self.i_min && i <= self.i_max;
+            *n = if ok { x - i * self.dt_over_q } else { f64::NAN };
+        }
+    }
 }
 
 /// The problem for one NOx weight.
@@ -110,7 +145,6 @@ impl dp::Stage for WeightedStage<'_> {
         })
     }
 
-    /// Branch-free batch of [`BatteryStep::next`] (NaN where infeasible).
     #[inline(always)]
     fn transition_batch(
         &self,
@@ -119,15 +153,14 @@ impl dp::Stage for WeightedStage<'_> {
         next: &mut [f64],
         _cost: &mut [f64],
     ) -> BatchCost {
-        let (p, b) = (self.p_batt[c], self.step);
-        for (x, n) in states.iter().zip(next.iter_mut()) {
-            let v = b.alpha * x + b.beta;
-            let disc = v * v - b.four_r * p;
-            let i = (v - disc.max(0.0).sqrt()) * b.inv_two_r;
-            let ok = disc >= 0.0 && i >= b.i_min && i <= b.i_max;
-            *n = if ok { x - i * b.dt_over_q } else { f64::NAN };
-        }
+        self.step.next_batch(self.p_batt[c], states, next);
         BatchCost::Uniform(self.cost[c])
+    }
+
+    #[inline(always)]
+    fn transitions_from(&self, state: f64, next: &mut [f64], cost: &mut [f64]) {
+        self.step.next_from(state, self.p_batt, next);
+        cost.copy_from_slice(self.cost);
     }
 
     /// The candidates are sorted by P_b and SoC' falls with P_b (weakly, also
@@ -197,6 +230,129 @@ impl WeightedProblem {
     }
 }
 
+/// Most weights in one [`WeightedFamily`] (one bit each in a mask).
+const MAX_FAMILY: usize = 64;
+
+/// The problems of several NOx weights (at most 64) as one [`Family`]: per
+/// stage the union of the weights' staircases (sorted by P_b), which weights
+/// offer each union candidate, and their costs.
+struct WeightedFamily {
+    members: Vec<WeightedProblem>,
+    offsets: Vec<usize>,
+    p_batt: Vec<f64>,
+    /// Bit m set: member m offers the union candidate.
+    offered: Vec<u64>,
+    /// Where the union candidate's costs start in `costs` (one per member
+    /// offering it, in member order).
+    first_cost: Vec<u32>,
+    costs: Vec<f64>,
+    step: BatteryStep,
+}
+
+impl WeightedFamily {
+    /// The staircases of `weights` (at most [`MAX_FAMILY`]) and their union.
+    fn new(set: &CandidateSet, battery: &Battery, dt: f64, weights: &[f64]) -> Self {
+        debug_assert!(weights.len() <= MAX_FAMILY);
+        let members: Vec<WeightedProblem> = weights
+            .iter()
+            .map(|&w| WeightedProblem::new(set, battery, dt, w))
+            .collect();
+        let mut family = WeightedFamily {
+            offsets: vec![0],
+            p_batt: Vec::new(),
+            offered: Vec::new(),
+            first_cost: Vec::new(),
+            costs: Vec::new(),
+            step: BatteryStep::new(battery, dt),
+            members: Vec::new(),
+        };
+        // mask[i − first] = the members offering set candidate i of the stage.
+        let mut mask: Vec<u64> = Vec::new();
+        let mut cursor = vec![0usize; members.len()];
+        for k in 0..set.num_stages() {
+            let range = set.range(k);
+            mask.clear();
+            mask.resize(range.len(), 0);
+            for (m, p) in members.iter().enumerate() {
+                for &src in &p.source[p.offsets[k]..p.offsets[k + 1]] {
+                    mask[src as usize - range.start] |= 1 << m;
+                }
+                cursor[m] = p.offsets[k];
+            }
+            for (i, &bits) in range.zip(&mask) {
+                if bits == 0 {
+                    continue;
+                }
+                family.p_batt.push(set.p_batt_w[i]);
+                family.offered.push(bits);
+                family.first_cost.push(family.costs.len() as u32);
+                for (m, p) in members.iter().enumerate() {
+                    if bits & (1 << m) != 0 {
+                        family.costs.push(p.cost[cursor[m]]);
+                        cursor[m] += 1;
+                    }
+                }
+            }
+            family.offsets.push(family.p_batt.len());
+        }
+        family.members = members;
+        family
+    }
+}
+
+/// One stage of a [`WeightedFamily`].
+struct WeightedSharedStage<'a> {
+    p_batt: &'a [f64],
+    offered: &'a [u64],
+    first_cost: &'a [u32],
+    costs: &'a [f64],
+    step: BatteryStep,
+}
+
+impl SharedStage for WeightedSharedStage<'_> {
+    #[inline(always)]
+    fn num_candidates(&self) -> usize {
+        self.p_batt.len()
+    }
+
+    #[inline(always)]
+    fn next_batch(&self, c: usize, states: &[f64], next: &mut [f64]) {
+        self.step.next_batch(self.p_batt[c], states, next);
+    }
+
+    /// The member's cost is the one after those of the lower members
+    /// offering the candidate.
+    #[inline(always)]
+    fn cost(&self, member: usize, c: usize) -> Option<f64> {
+        let bits = self.offered[c];
+        let bit = 1u64 << member;
+        (bits & bit != 0).then(|| {
+            let rank = (bits & (bit - 1)).count_ones() as usize;
+            self.costs[self.first_cost[c] as usize + rank]
+        })
+    }
+}
+
+impl Family for WeightedFamily {
+    type Member = WeightedProblem;
+    type Shared<'a> = WeightedSharedStage<'a>;
+
+    fn members(&self) -> &[WeightedProblem] {
+        &self.members
+    }
+
+    fn shared(&self, k: usize) -> WeightedSharedStage<'_> {
+        let r = self.offsets[k]..self.offsets[k + 1];
+        WeightedSharedStage {
+            p_batt: &self.p_batt[r.clone()],
+            offered: &self.offered[r.clone()],
+            first_cost: &self.first_cost[r],
+            costs: &self.costs,
+            step: self.step,
+        }
+    }
+}
+
 /// What one weighted solve achieved on the true model.
 #[derive(Clone, Debug, Serialize)]
 pub struct OperatingPoint {
@@ -257,13 +413,47 @@ pub fn solve_weight(
     settings: &DpSettings,
     lambda_n: f64,
 ) -> Result<OperatingPoint, OcpError> {
-    let problem = WeightedProblem::new(set, battery, dt, lambda_n);
+    let mut points = solve_weights(set, battery, dt, settings, &[lambda_n])?;
+    Ok(points.remove(0))
+}
+
+/// Solves for several weights in one backward pass (a family of at most 64)
+/// and re-simulates each weight's optimal controls; the points come in the
+/// order of `weights` and equal those of [`solve_weight`] bit for bit.
+pub fn solve_weights(
+    set: &CandidateSet,
+    battery: &Battery,
+    dt: f64,
+    settings: &DpSettings,
+    weights: &[f64],
+) -> Result<Vec<OperatingPoint>, OcpError> {
     let grid = soc_grid(battery, settings)?;
     let window = (
         battery.soc_target,
         battery.soc_target + settings.final_soc_window,
     );
-    let sol = dp::solve_with_final_window(&problem, &grid, window, battery.soc_target)?;
+    let mut points = Vec::with_capacity(weights.len());
+    for group in weights.chunks(MAX_FAMILY) {
+        let family = WeightedFamily::new(set, battery, dt, group);
+        let solutions =
+            dp::solve_family_with_final_window(&family, &grid, window, battery.soc_target)?;
+        for ((problem, sol), &w) in family.members().iter().zip(&solutions).zip(group) {
+            points.push(operating_point(problem, set, battery, dt, sol, w)?);
+        }
+    }
+    Ok(points)
+}
+
+/// The point a solve achieved: H2 and NOx of the chosen candidates, the
+/// final SoC; an error if the forward pass is not charge-sustaining.
+fn operating_point(
+    problem: &WeightedProblem,
+    set: &CandidateSet,
+    battery: &Battery,
+    dt: f64,
+    sol: &dp::Solution,
+    lambda_n: f64,
+) -> Result<OperatingPoint, OcpError> {
     let f = &sol.forward;
     let final_soc = *f.states.last().unwrap_or(&battery.soc_target);
     let sustained = f.states.len() == problem.num_stages() + 1

@@ -5,7 +5,7 @@
 //! on λ_N has put a point near NOx₀) of MODEL.md §8.
 
 use crate::components::Battery;
-use crate::ocp::{solve_weight, DpSettings, OcpError, OperatingPoint};
+use crate::ocp::{solve_weight, solve_weights, DpSettings, OcpError, OperatingPoint};
 use crate::vehicle::candidates::CandidateSet;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -90,11 +90,15 @@ pub struct SweepInput<'a> {
 }
 
 impl SweepInput<'_> {
+    /// Solves `weights` as one family per thread (contiguous chunks, so that
+    /// neighbouring weights, whose staircases overlap most, share a pass).
     fn solve_all(&self, weights: &[f64]) -> Result<Vec<OperatingPoint>, OcpError> {
-        weights
-            .par_iter()
-            .map(|&w| solve_weight(self.set, self.battery, self.dt, self.dp, w))
-            .collect()
+        let chunk = weights.len().div_ceil(rayon::current_num_threads()).max(1);
+        let chunks: Vec<Vec<OperatingPoint>> = weights
+            .par_chunks(chunk)
+            .map(|w| solve_weights(self.set, self.battery, self.dt, self.dp, w))
+            .collect::<Result<_, _>>()?;
+        Ok(chunks.into_iter().flatten().collect())
     }
 }
 

@@ -2,8 +2,9 @@
 
 use h2hev::cycle::standard::standard_cycles;
 use h2hev::cycle::{Cycle, GradeOptions};
-use h2hev::evaluate::{evaluate_arch, Settings};
+use h2hev::evaluate::{candidates, evaluate_arch, Settings};
 use h2hev::mission::Mission;
+use h2hev::ocp::{solve_weight, solve_weights};
 use h2hev::simulate::simulate_base;
 use h2hev::vehicle::{Arch, VehicleParams};
 
@@ -188,6 +189,38 @@ fn fronts_are_monotone_charge_sustaining_and_forward_matches_backward() {
                 q.j0_g
             );
         }
+    }
+}
+
+/// The front's sweep solves weights as one family per thread: each weight's
+/// point must be that of its own solve, bit for bit, so that the result does
+/// not depend on the number of threads.
+#[test]
+fn weights_solved_together_equal_weights_solved_alone() {
+    let p = VehicleParams::default();
+    let m = short_wltc();
+    let s = Settings::standard();
+    let weights = [0.0, 0.4, 3.0, 25.0, 400.0, 1e5];
+    for arch in Arch::HYBRIDS {
+        let set = candidates(&p, &m, arch, &s.candidates).unwrap();
+        let together = solve_weights(&set, &p.battery, m.dt_s, &s.dp, &weights).unwrap();
+        assert_eq!(together.len(), weights.len());
+        for (t, &w) in together.iter().zip(&weights) {
+            let alone = solve_weight(&set, &p.battery, m.dt_s, &s.dp, w).unwrap();
+            assert_eq!(t.weight, w);
+            assert_eq!(t.choices, alone.choices, "{arch} weight {w}");
+            assert_eq!(t.j0_g.to_bits(), alone.j0_g.to_bits(), "{arch} weight {w}");
+            assert_eq!(
+                t.final_soc.to_bits(),
+                alone.final_soc.to_bits(),
+                "{arch} weight {w}"
+            );
+            assert_eq!(t.transitions, alone.transitions, "{arch} weight {w}");
+        }
+        assert!(
+            together.windows(2).any(|q| q[0].choices != q[1].choices),
+            "{arch}: the weights must lead to different controls"
+        );
     }
 }
 

@@ -7,7 +7,7 @@ use h2hev::bench::dpm_hev::run_dpm_hev;
 use h2hev::cycle::standard::standard_cycles;
 use h2hev::evaluate::{candidates, evaluate_arch, Settings};
 use h2hev::mission::Mission;
-use h2hev::ocp::solve_weight;
+use h2hev::ocp::{solve_weight, solve_weights};
 use h2hev::simulate::simulate_base;
 use h2hev::vehicle::{Arch, VehicleParams};
 use serde::Serialize;
@@ -25,7 +25,13 @@ struct BenchResult {
     soc_points: usize,
     candidates: usize,
     transitions_per_solve: u64,
+    /// Σ transitions / wall of the weights one core solves together in the
+    /// front's λ_N ladder (`family_weights` of them, one backward pass).
     transitions_per_s_per_core: f64,
+    family_weights: usize,
+    family_wall_s: f64,
+    /// Transitions / wall of one weight solved alone.
+    single_weight_transitions_per_s_per_core: f64,
     solve_wall_s: f64,
     front_points: usize,
     front_wall_s: f64,
@@ -74,6 +80,18 @@ pub fn run(a: BenchArgs) -> Result<ExitCode> {
         solve_s.push(t.elapsed().as_secs_f64());
         transitions = p.transitions;
     }
+    // The front's first ladder: 8 weights ×4 apart from λ_ref/64, cut
+    // into one contiguous family per thread.
+    let ladder: Vec<f64> = (0..8).map(|j| weight / 64.0 * 4f64.powi(j)).collect();
+    let family = &ladder[..ladder.len().div_ceil(rayon::current_num_threads())];
+    let mut family_s = Vec::new();
+    let mut family_transitions = 0;
+    for _ in 0..repeat {
+        let t = Instant::now();
+        let p = solve_weights(&set, &params.battery, mission.dt_s, &settings.dp, family)?;
+        family_s.push(t.elapsed().as_secs_f64());
+        family_transitions = p.iter().map(|q| q.transitions).sum::<u64>();
+    }
     let mut front_s = Vec::new();
     let mut points = 0;
     for _ in 0..repeat {
@@ -82,6 +100,7 @@ pub fn run(a: BenchArgs) -> Result<ExitCode> {
         points = r.front.points.len();
     }
     let solve_wall_s = median(solve_s);
+    let family_wall_s = median(family_s);
     let r = BenchResult {
         cycle: mission.name.clone(),
         arch: Arch::Mixed,
@@ -91,7 +110,10 @@ pub fn run(a: BenchArgs) -> Result<ExitCode> {
         soc_points: h2hev::ocp::soc_grid(&params.battery, &settings.dp)?.len(),
         candidates: set.len(),
         transitions_per_solve: transitions,
-        transitions_per_s_per_core: transitions as f64 / solve_wall_s,
+        transitions_per_s_per_core: family_transitions as f64 / family_wall_s,
+        family_weights: family.len(),
+        family_wall_s,
+        single_weight_transitions_per_s_per_core: transitions as f64 / solve_wall_s,
         solve_wall_s,
         front_points: points,
         front_wall_s: median(front_s.clone()),
@@ -101,8 +123,16 @@ pub fn run(a: BenchArgs) -> Result<ExitCode> {
         print_json(&r)?;
     } else {
         println!(
-            "DP on {} ({}, {} SoC points, {} candidates, {} loop): {:.3e} transitions/s/core (median of {repeat}, {:.3} s per solve of {:.3e} transitions)",
-            r.cycle, r.arch, r.soc_points, r.candidates, r.kernel, r.transitions_per_s_per_core, r.solve_wall_s, r.transitions_per_solve as f64
+            "DP on {} ({}, {} SoC points, {} candidates, {} loop), medians of {repeat}:",
+            r.cycle, r.arch, r.soc_points, r.candidates, r.kernel
+        );
+        println!(
+            "  {:.3e} transitions/s/core: {} weights of the front's ladder in one pass on one core, {:.3} s",
+            r.transitions_per_s_per_core, r.family_weights, r.family_wall_s
+        );
+        println!(
+            "  {:.3e} transitions/s/core: one weight alone, {:.3} s per solve of {:.3e} transitions",
+            r.single_weight_transitions_per_s_per_core, r.solve_wall_s, r.transitions_per_solve as f64
         );
         println!(
             "full mixed front with KPIs: {:.3} s median on {} threads ({} points)",

@@ -58,23 +58,28 @@ impl Boundary {
     };
 }
 
-/// Best candidate at `x` against Ĩ[J_k+1].
+/// Best candidate at `x` against Ĩ[J_k+1], lowest candidate on ties.
 #[inline(always)]
 fn best<S: Stage>(stage: &S, nc: usize, row: &Row, x: f64) -> (f64, usize, Option<Transition>) {
+    let (mut next, mut cost) = (vec![0.0; nc], vec![0.0; nc]);
+    stage.transitions_from(x, &mut next, &mut cost);
     let mut best = f64::INFINITY;
-    let mut arg = 0;
-    let mut chosen = None;
+    let mut arg = None;
     for c in 0..nc {
-        if let Some(tr) = stage.transition(c, x) {
-            let v = tr.cost + row.interp(tr.next_state);
-            if v < best {
-                best = v;
-                arg = c;
-                chosen = Some(tr);
-            }
+        if next[c].is_nan() {
+            continue;
+        }
+        let v = cost[c] + row.interp(next[c]);
+        if v < best {
+            best = v;
+            arg = Some(c);
         }
     }
-    (best, arg, chosen)
+    let chosen = arg.map(|c| Transition {
+        next_state: next[c],
+        cost: cost[c],
+    });
+    (best, arg.unwrap_or(0), chosen)
 }
 
 /// The feasible interval of a stage given that of the next one.
@@ -166,14 +171,14 @@ fn bisect_down(mut a: f64, mut b: f64, ok: impl Fn(f64) -> bool) -> f64 {
     a
 }
 
-/// Backward pass: cost-to-go rows and feasible intervals of every stage.
-fn backward<P: Problem>(
-    problem: &P,
+/// Cost-to-go rows (terminal row set) and feasible intervals (terminal one
+/// set) of a solve with the final-state window [a, b], before the backward pass.
+pub(super) fn terminal_tables(
     grid: &StateGrid,
+    n_stages: usize,
     window: (f64, f64),
-) -> (Vec<f64>, Vec<Boundary>, u64) {
+) -> (Vec<f64>, Vec<Boundary>) {
     let n = grid.len();
-    let n_stages = problem.num_stages();
     let mut values = vec![f64::INFINITY; (n_stages + 1) * n];
     let mut bounds = vec![Boundary::EMPTY; n_stages + 1];
     bounds[n_stages] = Boundary {
@@ -187,33 +192,74 @@ fn backward<P: Problem>(
             *v = 0.0;
         }
     }
+    (values, bounds)
+}
+
+/// One stage of the backward pass before its hot loop: the feasible
+/// interval [x_l, x_h], the grid points inside it, and Ĩ[J_k+1].
+pub(super) struct StagePrep {
+    pub(super) x_l: f64,
+    pub(super) x_h: f64,
+    pub(super) inside: std::ops::Range<usize>,
+    pub(super) next: Row,
+}
+
+impl StagePrep {
+    /// None when no state of the stage reaches the next feasible interval.
+    pub(super) fn new<S: Stage>(
+        stage: &S,
+        grid: &StateGrid,
+        next: &[f64],
+        nb: Boundary,
+    ) -> Option<Self> {
+        let (x_l, x_h) = stage_interval(stage, grid, &nb)?;
+        let pts = grid.points();
+        Some(StagePrep {
+            x_l,
+            x_h,
+            inside: pts.partition_point(|&x| x < x_l)..pts.partition_point(|&x| x <= x_h),
+            next: Row::new(grid, next, nb),
+        })
+    }
+
+    /// The stage's feasible interval and the cost-to-go on its ends.
+    pub(super) fn boundary<S: Stage>(&self, stage: &S) -> Boundary {
+        let nc = stage.num_candidates();
+        Boundary {
+            lo: self.x_l,
+            j_lo: best(stage, nc, &self.next, self.x_l).0,
+            hi: self.x_h,
+            j_hi: best(stage, nc, &self.next, self.x_h).0,
+        }
+    }
+}
+
+/// Backward pass: cost-to-go rows and feasible intervals of every stage.
+fn backward<P: Problem>(
+    problem: &P,
+    grid: &StateGrid,
+    window: (f64, f64),
+) -> (Vec<f64>, Vec<Boundary>, u64) {
+    let n = grid.len();
+    let n_stages = problem.num_stages();
+    let (mut values, mut bounds) = terminal_tables(grid, n_stages, window);
     let mut evaluated = 0u64;
     for k in (0..n_stages).rev() {
         let stage = problem.stage(k);
-        let nc = stage.num_candidates();
         let (head, tail) = values.split_at_mut((k + 1) * n);
-        let (row, next) = (&mut head[k * n..], &tail[..n]);
-        let nb = bounds[k + 1];
-        let Some((x_l, x_h)) = stage_interval(&stage, grid, &nb) else {
+        let Some(prep) = StagePrep::new(&stage, grid, &tail[..n], bounds[k + 1]) else {
             continue;
         };
-        let next = Row::new(grid, next, nb);
-        let inside = grid.points().partition_point(|&x| x < x_l)
-            ..grid.points().partition_point(|&x| x <= x_h);
-        evaluated += (inside.len() * nc) as u64;
+        let inside = prep.inside.clone();
+        evaluated += (inside.len() * stage.num_candidates()) as u64;
         min_over_candidates(
             &stage,
-            &next,
+            &prep.next,
             inside.start,
             &grid.points()[inside.clone()],
-            &mut row[inside],
+            &mut head[k * n..][inside],
         );
-        bounds[k] = Boundary {
-            lo: x_l,
-            j_lo: best(&stage, nc, &next, x_l).0,
-            hi: x_h,
-            j_hi: best(&stage, nc, &next, x_h).0,
-        };
+        bounds[k] = prep.boundary(&stage);
     }
     (values, bounds, evaluated)
 }
@@ -227,6 +273,18 @@ pub fn solve_with_final_window<P: Problem>(
     window: (f64, f64),
     x0: f64,
 ) -> Result<Solution, DpError> {
+    check_window_inputs(grid, window, x0)?;
+    let (values, bounds, evaluated) = backward(problem, grid, window);
+    Ok(finish(problem, grid, &values, &bounds, x0, evaluated))
+}
+
+/// Refuses an initial state outside the grid and a window that is not a
+/// finite interval.
+pub(super) fn check_window_inputs(
+    grid: &StateGrid,
+    window: (f64, f64),
+    x0: f64,
+) -> Result<(), DpError> {
     if !grid.contains(x0) {
         return Err(DpError::InitialStateOutsideGrid {
             x0,
@@ -240,25 +298,35 @@ pub fn solve_with_final_window<P: Problem>(
             window.0, window.1
         )));
     }
-    let n = grid.len();
-    let (values, bounds, evaluated) = backward(problem, grid, window);
-    let j0 = Row::new(grid, &values[..n], bounds[0]).interp(x0);
+    Ok(())
+}
+
+/// J_0(x0) and the forward pass against the backward pass's tables.
+pub(super) fn finish<P: Problem>(
+    problem: &P,
+    grid: &StateGrid,
+    values: &[f64],
+    bounds: &[Boundary],
+    x0: f64,
+    evaluated: u64,
+) -> Solution {
+    let j0 = Row::new(grid, &values[..grid.len()], bounds[0]).interp(x0);
     let (forward, termination) = if j0.is_finite() {
-        forward(problem, grid, &values, &bounds, x0)
+        forward(problem, grid, values, bounds, x0)
     } else {
         (
             ForwardPass::start_only(x0),
             Termination::InfeasibleAtStart { x0 },
         )
     };
-    Ok(Solution {
+    Solution {
         j0,
         forward,
         termination,
         transitions_evaluated: evaluated,
         cost_to_go: None,
         policy: None,
-    })
+    }
 }
 
 /// Fallback of the forward pass where the true state sees no candidate with

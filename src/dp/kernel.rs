@@ -1,5 +1,7 @@
 //! The backward pass's hot loop, J_k(x_i) = min_c [g_k(x_i, c) + Ĩ[J_k+1](f_k(x_i, c))]
-//! over a slice of grid states, compiled for the widest vector unit the CPU has.
+//! over a slice of grid states, compiled for the widest vector unit the CPU has:
+//! for one problem, and for a [`Family`](super::family::Family) of problems
+//! that share f_k (each next state computed once for every member).
 //!
 //! The same source is compiled three times: for AVX-512, for AVX2 and for the
 //! x86-64 baseline (SSE2); the choice is made once per call from the CPU's
@@ -8,8 +10,10 @@
 //! every vector width, and floating-point contraction into fused
 //! multiply-adds is never enabled by the compiler.
 
+use super::family::SharedStage;
 use super::problem::{BatchCost, Stage};
-use super::row::{accumulate, Row};
+pub(super) use super::row::Target;
+use super::row::{accumulate, accumulate_shared, Row};
 
 /// The vector units the hot loop is compiled for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -63,28 +67,45 @@ pub(super) fn min_over_candidates<S: Stage>(
     }
 }
 
-/// A copy of [`min_over_candidates_any`] compiled with extra target features.
+/// A copy of an `#[inline(always)]` loop compiled with extra target features.
 macro_rules! compiled_for {
-    ($name:ident, $features:literal) => {
+    ($name:ident, $features:literal, $body:ident, $bound:path, ($($arg:ident: $ty:ty),*)) => {
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = $features)]
-        unsafe fn $name<S: Stage>(
-            stage: &S,
-            next: &Row,
-            first: usize,
-            states: &[f64],
-            out: &mut [f64],
-        ) {
-            min_over_candidates_any(stage, next, first, states, out)
+        unsafe fn $name<S: $bound>($($arg: $ty),*) {
+            $body($($arg),*)
         }
     };
 }
 
 compiled_for!(
     min_over_candidates_avx512,
-    "avx512f,avx512dq,avx512vl,avx2,avx"
+    "avx512f,avx512dq,avx512vl,avx2,avx",
+    min_over_candidates_any,
+    Stage,
+    (stage: &S, next: &Row, first: usize, states: &[f64], out: &mut [f64])
 );
-compiled_for!(min_over_candidates_avx2, "avx2,avx");
+compiled_for!(
+    min_over_candidates_avx2,
+    "avx2,avx",
+    min_over_candidates_any,
+    Stage,
+    (stage: &S, next: &Row, first: usize, states: &[f64], out: &mut [f64])
+);
+compiled_for!(
+    min_over_shared_avx512,
+    "avx512f,avx512dq,avx512vl,avx2,avx",
+    min_over_shared_any,
+    SharedStage,
+    (stage: &S, points: &[f64], targets: &mut [Target<'_>])
+);
+compiled_for!(
+    min_over_shared_avx2,
+    "avx2,avx",
+    min_over_shared_any,
+    SharedStage,
+    (stage: &S, points: &[f64], targets: &mut [Target<'_>])
+);
 
 /// The loop itself; inlined into each of the feature-specific copies.
 /// Candidate-major order: the inner loops over states have no dependency
@@ -106,6 +127,62 @@ fn min_over_candidates_any<S: Stage>(
             BatchCost::Uniform(g) => accumulate(next, first, &x_next, |_| g, out),
             BatchCost::PerState => accumulate(next, first, &x_next, |m| cost[m], out),
         }
+    }
+}
+
+/// For every target m: out_i = min_c [g_m(c) + Ĩ[J_m,k+1](f_k(x_i, c))] over
+/// the candidates member m offers, with f_k computed once per candidate
+/// for all members (`points` is the whole grid).
+pub(super) fn min_over_shared<S: SharedStage>(
+    stage: &S,
+    points: &[f64],
+    targets: &mut [Target<'_>],
+) {
+    match unit() {
+        // SAFETY: unit() found every feature this copy is compiled with.
+        #[cfg(target_arch = "x86_64")]
+        Unit::Avx512 => unsafe { min_over_shared_avx512(stage, points, targets) },
+        // SAFETY: as above.
+        #[cfg(target_arch = "x86_64")]
+        Unit::Avx2 => unsafe { min_over_shared_avx2(stage, points, targets) },
+        _ => min_over_shared_any(stage, points, targets),
+    }
+}
+
+/// The shared loop: candidate-major as [`min_over_candidates_any`]; the next
+/// states of a candidate cover the union of the targets' grid points and
+/// each target reads its part. A member sees its candidates in the same
+/// order, with the same next states and costs, as its own solve: the results
+/// are bit-identical.
+#[inline(always)]
+fn min_over_shared_any<S: SharedStage>(stage: &S, points: &[f64], targets: &mut [Target<'_>]) {
+    let Some(lo) = targets.iter().map(|t| t.first).min() else {
+        return;
+    };
+    let hi = targets
+        .iter()
+        .map(|t| t.first + t.out.len())
+        .max()
+        .unwrap_or(lo);
+    for t in targets.iter_mut() {
+        t.out.fill(f64::INFINITY);
+    }
+    let states = &points[lo..hi];
+    let mut x_next = vec![0.0; states.len()];
+    let mut offers = Vec::with_capacity(targets.len());
+    for c in 0..stage.num_candidates() {
+        offers.clear();
+        offers.extend(
+            targets
+                .iter()
+                .enumerate()
+                .filter_map(|(i, t)| stage.cost(t.member, c).map(|g| (i, g))),
+        );
+        if offers.is_empty() {
+            continue;
+        }
+        stage.next_batch(c, states, &mut x_next);
+        accumulate_shared(targets, &offers, lo, &x_next);
     }
 }
 

@@ -11,6 +11,8 @@
 //! - [`boundary`]: the final-state window by the boundary-line method,
 //!   with the cost-to-go row it interpolates (`row`) and the hot loop
 //!   compiled per vector width (`kernel`);
+//! - [`family`]: problems that share their dynamics ([`Family`]), solved in
+//!   one backward pass ([`solve_family_with_final_window`]);
 //! - [`forward`]: the forward pass on the true model ([`ForwardPass`]);
 //! - [`error`]: [`DpError`] for inputs the solver refuses.
 //!
@@ -48,6 +50,7 @@
 
 pub mod boundary;
 pub mod error;
+pub mod family;
 pub mod forward;
 pub mod grid;
 mod kernel;
@@ -57,6 +60,7 @@ pub mod solver;
 
 pub use boundary::{solve_with_final_window, Boundary};
 pub use error::DpError;
+pub use family::{solve_family_with_final_window, Family, SharedStage};
 pub use forward::ForwardPass;
 pub use grid::StateGrid;
 pub use kernel::vector_width;

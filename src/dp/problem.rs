@@ -95,6 +95,21 @@ pub trait Stage {
         BatchCost::PerState
     }
 
+    /// Applies every candidate at one state: `next[c]` (`NaN` where
+    /// infeasible) and `cost[c]`, bit-identical to [`Stage::transition`].
+    /// The default calls [`Stage::transition`]; problems override it with a
+    /// branch-free loop (the boundaries and the forward pass call it once
+    /// per stage).
+    #[inline]
+    fn transitions_from(&self, state: f64, next: &mut [f64], cost: &mut [f64]) {
+        for (c, (n, g)) in next.iter_mut().zip(cost.iter_mut()).enumerate() {
+            (*n, *g) = match self.transition(c, state) {
+                Some(t) => (t.next_state, t.cost),
+                None => (f64::NAN, f64::INFINITY),
+            };
+        }
+    }
+
     /// max_c f(x, c) (`up`) or min_c f(x, c) over the feasible candidates;
     /// None if none is feasible. The default scans every candidate; a
     /// problem that knows the order of its candidates overrides it.

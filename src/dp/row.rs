@@ -158,22 +158,35 @@ fn dense_run(
     g: impl Fn(usize) -> f64,
     out: &mut [f64],
 ) -> bool {
+    if !follows_cells(row, base, xn, (row.bound.lo, row.bound.hi)) {
+        return false;
+    }
+    interpolate_run(row, base, xn, g, out);
+    true
+}
+
+/// Whether every next state in [lo, hi] lies in its cell base + m.
+#[inline(always)]
+fn follows_cells(row: &Row, base: usize, xn: &[f64], (b_lo, b_hi): (f64, f64)) -> bool {
+    let mut bad = false;
+    for (m, &x) in xn.iter().enumerate() {
+        let t = (x - row.lo) * row.inv_step - (base as f64 + m as f64);
+        bad |= (x >= b_lo && x <= b_hi) & !(0.0..=1.0).contains(&t);
+    }
+    !bad
+}
+
+/// out_m = min(out_m, g_m + Ĩ[J](x'_m)) for a run whose states inside the
+/// row's feasible interval lie in the cells base + m.
+#[inline(always)]
+fn interpolate_run(row: &Row, base: usize, xn: &[f64], g: impl Fn(usize) -> f64, out: &mut [f64]) {
     let len = xn.len();
     let (b_lo, b_hi, lo, inv) = (row.bound.lo, row.bound.hi, row.lo, row.inv_step);
     let base_f = base as f64;
-    let offset = |m: usize, x: f64| (x - lo) * inv - (base_f + m as f64);
-    let mut bad = false;
-    for (m, &x) in xn.iter().enumerate() {
-        let t = offset(m, x);
-        bad |= (x >= b_lo && x <= b_hi) & !(0.0..=1.0).contains(&t);
-    }
-    if bad {
-        return false;
-    }
     let vals = &row.values[base..base + len + 1];
     for m in 0..len {
         let x = xn[m];
-        let t = offset(m, x);
+        let t = (x - lo) * inv - (base_f + m as f64);
         let (j0, j1) = (vals[m], vals[m + 1]);
         let v = if t <= ON_POINT {
             j0
@@ -188,5 +201,84 @@ fn dense_run(
             out[m] = total;
         }
     }
-    true
+}
+
+/// One member's part of [`accumulate_shared`]: its Ĩ[J_k+1], and its
+/// output row for the grid points `first..first + out.len()`.
+pub(super) struct Target<'a> {
+    /// The member's index in its family.
+    pub(super) member: usize,
+    /// The member's cost-to-go of the next stage.
+    pub(super) next: &'a Row,
+    /// First grid point of `out`.
+    pub(super) first: usize,
+    /// The member's J_k on its feasible grid points.
+    pub(super) out: &'a mut [f64],
+}
+
+/// [`accumulate`] of one candidate for several members at once: the next
+/// states `xn` of the grid points `first..` are cut into runs of constant
+/// cell shift once (against the union of the members' feasible intervals),
+/// and each member offering the candidate (`offers`: target index and its
+/// cost) interpolates its own row on its part of each run. Every value is
+/// that of the member's [`Row::interp`], as in its own solve.
+#[inline(always)]
+pub(super) fn accumulate_shared(
+    targets: &mut [Target<'_>],
+    offers: &[(usize, f64)],
+    first: usize,
+    xn: &[f64],
+) {
+    let Some(&(t0, _)) = offers.first() else {
+        return;
+    };
+    let grid = targets[t0].next;
+    let bounds = offers
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &(t, _)| {
+            let r = &targets[t].next.bound;
+            (a.min(r.lo), b.max(r.hi))
+        });
+    let inside = |x: f64| x >= bounds.0 && x <= bounds.1;
+    let shift_of = |j: usize| grid.cell(xn[j]) as isize - (first + j) as isize;
+    let n = xn.len();
+    let mut j = 0;
+    while j < n {
+        if !inside(xn[j]) {
+            j += 1;
+            continue;
+        }
+        let shift = shift_of(j);
+        let (mut lo, mut hi) = (j, n);
+        while hi - lo > 1 {
+            let mid = lo + (hi - lo) / 2;
+            if inside(xn[mid]) && shift_of(mid) == shift {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let base = ((first + j) as isize + shift) as usize;
+        let dense = follows_cells(grid, base, &xn[j..hi], bounds);
+        for &(ti, g) in offers {
+            let t = &mut targets[ti];
+            let from = t.first - first;
+            let (a, b) = (j.max(from), hi.min(from + t.out.len()));
+            if a >= b {
+                continue;
+            }
+            let out = &mut t.out[a - from..b - from];
+            if dense {
+                interpolate_run(t.next, base + (a - j), &xn[a..b], |_| g, out);
+            } else {
+                for (o, &x) in out.iter_mut().zip(&xn[a..b]) {
+                    let v = g + t.next.interp(x);
+                    if v < *o {
+                        *o = v;
+                    }
+                }
+            }
+        }
+        j = hi;
+    }
 }

@@ -751,3 +751,184 @@ fn final_window_survives_slow_drift_below_one_grid_step() {
     let xf = sol.forward.final_state();
     assert!((0.549..=0.556).contains(&xf), "final state {xf}");
 }
+
+// ---------------------------------------------------------------------------
+// Families: members that share next states and differ in costs and in the
+// candidates they offer, solved in one pass, against their own solves.
+
+/// Next state of shared move `d` at `x`: off the grid, rising with `x`,
+/// infeasible below `x = −d` (so members' feasible intervals differ).
+fn curved(d: f64, x: f64) -> f64 {
+    if x < -d {
+        f64::NAN
+    } else {
+        x + d + 0.05 * x * x
+    }
+}
+
+#[derive(Clone, Debug)]
+struct Curved {
+    /// `moves[k]` = shared moves of stage k.
+    moves: Vec<Vec<f64>>,
+    /// `offers[m][k][c]` = member m's cost of move c at stage k, if offered.
+    offers: Vec<Vec<Vec<Option<f64>>>>,
+}
+
+/// Member `m` of a [`Curved`] family as a problem of its own.
+struct CurvedMember(std::sync::Arc<Curved>, usize);
+
+struct CurvedMemberStage {
+    moves: Vec<(f64, f64)>,
+}
+
+impl Stage for CurvedMemberStage {
+    fn num_candidates(&self) -> usize {
+        self.moves.len()
+    }
+    fn transition(&self, c: usize, x: f64) -> Option<Transition> {
+        let (d, cost) = self.moves[c];
+        let next_state = curved(d, x);
+        (!next_state.is_nan()).then_some(Transition { next_state, cost })
+    }
+}
+
+impl Problem for CurvedMember {
+    type Stage<'a> = CurvedMemberStage;
+    fn num_stages(&self) -> usize {
+        self.0.moves.len()
+    }
+    fn stage(&self, k: usize) -> CurvedMemberStage {
+        let offers = &self.0.offers[self.1][k];
+        CurvedMemberStage {
+            moves: self.0.moves[k]
+                .iter()
+                .zip(offers)
+                .filter_map(|(&d, g)| g.map(|g| (d, g)))
+                .collect(),
+        }
+    }
+}
+
+struct CurvedFamily {
+    family: std::sync::Arc<Curved>,
+    members: Vec<CurvedMember>,
+}
+
+struct CurvedShared<'a> {
+    family: &'a Curved,
+    k: usize,
+}
+
+impl SharedStage for CurvedShared<'_> {
+    fn num_candidates(&self) -> usize {
+        self.family.moves[self.k].len()
+    }
+    fn next_batch(&self, c: usize, states: &[f64], next: &mut [f64]) {
+        let d = self.family.moves[self.k][c];
+        for (n, &x) in next.iter_mut().zip(states) {
+            *n = curved(d, x);
+        }
+    }
+    fn cost(&self, member: usize, c: usize) -> Option<f64> {
+        self.family.offers[member][self.k][c]
+    }
+}
+
+impl Family for CurvedFamily {
+    type Member = CurvedMember;
+    type Shared<'a> = CurvedShared<'a>;
+    fn members(&self) -> &[CurvedMember] {
+        &self.members
+    }
+    fn shared(&self, k: usize) -> CurvedShared<'_> {
+        CurvedShared {
+            family: &self.family,
+            k,
+        }
+    }
+}
+
+fn curved_case() -> impl Strategy<Value = (Curved, usize, usize)> {
+    (2usize..=6, 1usize..=8, 1usize..=5, 11usize..=41).prop_flat_map(
+        |(stages, cands, members, n)| {
+            let moves =
+                proptest::collection::vec(proptest::collection::vec(-0.3f64..0.3, cands), stages);
+            let offer = proptest::option::weighted(0.7, 0.0f64..5.0);
+            let offers = proptest::collection::vec(
+                proptest::collection::vec(proptest::collection::vec(offer, cands), stages),
+                members,
+            );
+            (moves, offers, Just(n), 0..n)
+                .prop_map(|(moves, offers, n, i0)| (Curved { moves, offers }, n, i0))
+        },
+    )
+}
+
+fn bits(v: &[f64]) -> Vec<u64> {
+    v.iter().map(|x| x.to_bits()).collect()
+}
+
+proptest! {
+    #[test]
+    fn family_members_equal_their_own_solves_bit_for_bit((c, n, i0) in curved_case()) {
+        let grid = StateGrid::linspace(0.0, 1.0, n).unwrap();
+        let window = (0.4, 0.43);
+        let x0 = grid.points()[i0];
+        let family = std::sync::Arc::new(c);
+        let fam = CurvedFamily {
+            members: (0..family.offers.len()).map(|m| CurvedMember(family.clone(), m)).collect(),
+            family,
+        };
+        let together = solve_family_with_final_window(&fam, &grid, window, x0).unwrap();
+        prop_assert_eq!(together.len(), fam.members.len());
+        for (m, (p, t)) in fam.members.iter().zip(&together).enumerate() {
+            let alone = solve_with_final_window(p, &grid, window, x0).unwrap();
+            prop_assert_eq!(t.j0.to_bits(), alone.j0.to_bits(), "member {} j0", m);
+            prop_assert_eq!(&t.termination, &alone.termination, "member {}", m);
+            prop_assert_eq!(t.transitions_evaluated, alone.transitions_evaluated, "member {}", m);
+            prop_assert_eq!(&t.forward.candidates, &alone.forward.candidates, "member {}", m);
+            prop_assert_eq!(bits(&t.forward.states), bits(&alone.forward.states), "member {}", m);
+        }
+    }
+}
+
+#[test]
+fn family_of_members_with_different_stage_counts_is_refused() {
+    let short = Shift {
+        step: 0.1,
+        moves: vec![vec![(0, 0.0)]],
+    };
+    struct Two(Vec<Shift>);
+    struct NoShared;
+    impl SharedStage for NoShared {
+        fn num_candidates(&self) -> usize {
+            0
+        }
+        fn next_batch(&self, _c: usize, _s: &[f64], _n: &mut [f64]) {}
+        fn cost(&self, _m: usize, _c: usize) -> Option<f64> {
+            None
+        }
+    }
+    impl Family for Two {
+        type Member = Shift;
+        type Shared<'a> = NoShared;
+        fn members(&self) -> &[Shift] {
+            &self.0
+        }
+        fn shared(&self, _k: usize) -> NoShared {
+            NoShared
+        }
+    }
+    let long = Shift {
+        step: 0.1,
+        moves: vec![vec![(0, 0.0)]; 2],
+    };
+    let grid = StateGrid::linspace(0.0, 1.0, 11).unwrap();
+    let err = solve_family_with_final_window(&Two(vec![short, long]), &grid, (0.5, 0.5), 0.5)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("member 1 has 2 stages, member 0 has 1"),
+        "{err}"
+    );
+}
