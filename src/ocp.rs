@@ -413,13 +413,29 @@ pub fn solve_weight(
     settings: &DpSettings,
     lambda_n: f64,
 ) -> Result<OperatingPoint, OcpError> {
-    let mut points = solve_weights(set, battery, dt, settings, &[lambda_n])?;
-    Ok(points.remove(0))
+    let problem = WeightedProblem::new(set, battery, dt, lambda_n);
+    let grid = soc_grid(battery, settings)?;
+    let sol = dp::solve_with_final_window(
+        &problem,
+        &grid,
+        final_window(battery, settings),
+        battery.soc_target,
+    )?;
+    operating_point(&problem, set, battery, dt, &sol, lambda_n)
 }
 
-/// Solves for several weights in one backward pass (a family of at most 64)
-/// and re-simulates each weight's optimal controls; the points come in the
-/// order of `weights` and equal those of [`solve_weight`] bit for bit.
+/// The final-SoC window [SoC_target, SoC_target + δ].
+fn final_window(battery: &Battery, settings: &DpSettings) -> (f64, f64) {
+    (
+        battery.soc_target,
+        battery.soc_target + settings.final_soc_window,
+    )
+}
+
+/// Solves for several weights in one backward pass (a family of at most 64;
+/// a single weight alone) and re-simulates each weight's optimal controls;
+/// the points come in the order of `weights` and equal those of
+/// [`solve_weight`] bit for bit.
 pub fn solve_weights(
     set: &CandidateSet,
     battery: &Battery,
@@ -427,11 +443,11 @@ pub fn solve_weights(
     settings: &DpSettings,
     weights: &[f64],
 ) -> Result<Vec<OperatingPoint>, OcpError> {
+    if let [w] = weights {
+        return Ok(vec![solve_weight(set, battery, dt, settings, *w)?]);
+    }
     let grid = soc_grid(battery, settings)?;
-    let window = (
-        battery.soc_target,
-        battery.soc_target + settings.final_soc_window,
-    );
+    let window = final_window(battery, settings);
     let mut points = Vec::with_capacity(weights.len());
     for group in weights.chunks(MAX_FAMILY) {
         let family = WeightedFamily::new(set, battery, dt, group);
