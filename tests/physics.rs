@@ -224,8 +224,10 @@ fn weights_solved_together_equal_weights_solved_alone() {
     }
 }
 
+/// MODEL.md §9's qualitative picture on WLTC at equal NOx: every hybrid
+/// saves H2, the series one more than the parallel one, the mixed one most.
 #[test]
-fn on_wltc_every_hybrid_beats_base_at_equal_nox_and_mixed_is_best() {
+fn on_wltc_every_hybrid_beats_base_at_equal_nox_series_beats_parallel_and_mixed_is_best() {
     let p = VehicleParams::default();
     let m = standard("wltc_class3b");
     let base = simulate_base(&p, &m).unwrap();
@@ -248,6 +250,7 @@ fn on_wltc_every_hybrid_beats_base_at_equal_nox_and_mixed_is_best() {
         mix > par && mix > ser,
         "mixed {mix} not the best (parallel {par}, series {ser})"
     );
+    assert!(ser > par, "series {ser} not ahead of parallel {par}");
 }
 
 #[test]

@@ -90,12 +90,12 @@ impl Default for Engine {
             rated_power_w: 163_000.0,
             lower_heating_value_jpkg: 120e6,
             stoich_air_fuel: 34.3,
-            friction_coeffs: [16.0, 0.03, 4e-5],
+            friction_coeffs: [14.8, 0.03, 7e-5],
             pumping_torque_nm: 10.0,
             pumping_load_nm: 60.0,
             willans_peak: 0.50,
             willans_high_slope: 3.5e-4,
-            willans_high_knee_radps: 230.0,
+            willans_high_knee_radps: 180.0,
             willans_low_slope: 3e-4,
             willans_low_knee_radps: 120.0,
             iso_speed_radps: vec![0.0, 150.0, 300.0, 400.0, 630.0],
@@ -347,6 +347,10 @@ mod tests {
         assert!((0.43..=0.45).contains(&best), "peak efficiency {best}");
     }
 
+    /// MODEL.md §4's brake efficiencies at 200 rad/s; at 352 rad/s/150 Nm the
+    /// calibrated map (README, CALIBRATION step 3: Willans knee 230 → 180
+    /// rad/s, friction rising faster with speed) gives 0.346 instead of
+    /// MODEL.md's 0.365.
     #[test]
     fn brake_efficiency_anchors_of_model_section_4() {
         let e = engine();
@@ -355,7 +359,7 @@ mod tests {
             (200.0, 45.0, 0.32),
             (200.0, 100.0, 0.40),
             (200.0, 300.0, 0.44),
-            (352.0, 150.0, 0.365),
+            (352.0, 150.0, 0.346),
         ] {
             let got = e.efficiency(w, t).unwrap();
             assert!(
