@@ -324,6 +324,11 @@ fn dp_benchmark_prints_throughput_front_time_and_loop() {
     let v = success_json(h2hev().args(["bench", "--repeat", "1", "--json"]));
     let number = |k: &str| v[k].as_f64().unwrap_or_else(|| panic!("{k} missing"));
     assert!(number("transitions_per_s_per_core") > 0.0);
+    assert!(number("single_weight_transitions_per_s_per_core") > 0.0);
+    assert!(number("family_wall_s") > 0.0);
+    // One family per thread out of the front's 8-weight ladder.
+    let family = number("family_weights");
+    assert!((1.0..=8.0).contains(&family), "{family} weights");
     assert!(number("front_wall_s") > 0.0);
     assert!(number("front_points") >= 20.0);
     // Transitions of one solve: at most SoC points × candidates (the staircase keeps fewer).

@@ -7,7 +7,7 @@ use h2hev::bench::dpm_hev::run_dpm_hev;
 use h2hev::cycle::standard::standard_cycles;
 use h2hev::evaluate::{candidates, evaluate_arch, Settings};
 use h2hev::mission::Mission;
-use h2hev::ocp::{solve_weight, solve_weights};
+use h2hev::ocp::solve_weights;
 use h2hev::simulate::simulate_base;
 use h2hev::vehicle::{Arch, VehicleParams};
 use serde::Serialize;
@@ -48,6 +48,19 @@ fn median(mut v: Vec<f64>) -> f64 {
     }
 }
 
+/// Median wall time of `repeat` runs of `f`, and what the last run returned.
+fn timed<T>(repeat: usize, mut f: impl FnMut() -> Result<T>) -> Result<(f64, T)> {
+    let mut walls = Vec::with_capacity(repeat);
+    let mut last = None;
+    for _ in 0..repeat.max(1) {
+        let t = Instant::now();
+        last = Some(f()?);
+        walls.push(t.elapsed().as_secs_f64());
+    }
+    let last = last.context("no benchmark run")?;
+    Ok((median(walls), last))
+}
+
 pub fn run(a: BenchArgs) -> Result<ExitCode> {
     if let Some(BenchProblem::DpmHev { nx, nu, json }) = a.problem {
         let r = run_dpm_hev(nx, nu)?;
@@ -72,26 +85,16 @@ pub fn run(a: BenchArgs) -> Result<ExitCode> {
     let base = simulate_base(&params, &mission)?;
     let set = candidates(&params, &mission, Arch::Mixed, &settings.candidates)?;
     let weight = base.h2_g / base.nox_g.max(1e-12);
-    let mut solve_s = Vec::new();
-    let mut transitions = 0;
-    for _ in 0..repeat {
-        let t = Instant::now();
-        let p = solve_weight(&set, &params.battery, mission.dt_s, &settings.dp, weight)?;
-        solve_s.push(t.elapsed().as_secs_f64());
-        transitions = p.transitions;
-    }
+    let dp = |weights: &[f64]| -> Result<u64> {
+        let points = solve_weights(&set, &params.battery, mission.dt_s, &settings.dp, weights)?;
+        Ok(points.iter().map(|q| q.transitions).sum())
+    };
+    let (solve_wall_s, transitions) = timed(repeat, || dp(&[weight]))?;
     // The front's first ladder: 8 weights ×4 apart from λ_ref/64, cut
     // into one contiguous family per thread.
     let ladder: Vec<f64> = (0..8).map(|j| weight / 64.0 * 4f64.powi(j)).collect();
     let family = &ladder[..ladder.len().div_ceil(rayon::current_num_threads())];
-    let mut family_s = Vec::new();
-    let mut family_transitions = 0;
-    for _ in 0..repeat {
-        let t = Instant::now();
-        let p = solve_weights(&set, &params.battery, mission.dt_s, &settings.dp, family)?;
-        family_s.push(t.elapsed().as_secs_f64());
-        family_transitions = p.iter().map(|q| q.transitions).sum::<u64>();
-    }
+    let (family_wall_s, family_transitions) = timed(repeat, || dp(family))?;
     let mut front_s = Vec::new();
     let mut points = 0;
     for _ in 0..repeat {
@@ -99,8 +102,6 @@ pub fn run(a: BenchArgs) -> Result<ExitCode> {
         front_s.push(r.wall_s);
         points = r.front.points.len();
     }
-    let solve_wall_s = median(solve_s);
-    let family_wall_s = median(family_s);
     let r = BenchResult {
         cycle: mission.name.clone(),
         arch: Arch::Mixed,

@@ -325,12 +325,16 @@ pub fn render_readme(
          power and efficiency, the ultra-lean NOx contour, about 1.9 kg H2/100 km for the \
          base vehicle on WLTC). Agreement is therefore expected in sign, order and mechanism, \
          not to the decimal.\n\
-         - Two calibration changes have been made (README, CALIBRATION): the ultra-lean \
+         - Three calibration changes have been made (README, CALIBRATION): the ultra-lean \
          iso-line T_iso at 630 rad/s was raised from 70 to 93 Nm, which sets the highway NOx \
          floor (the most power the engine can give while ultra-lean against the electric \
-         power 142 km/h needs in series mode), and T_iso at 150 rad/s from 80 to 102 Nm, \
-         which lets the mixed vehicle's low engine speeds run ultra-lean at urban loads. \
-         Everything else is the default parameter set of MODEL.md.\n\
+         power 142 km/h needs in series mode); T_iso at 150 rad/s from 80 to 102 Nm, \
+         which lets the mixed vehicle's low engine speeds run ultra-lean at urban loads; and \
+         the Willans efficiency now falls from 180 rad/s instead of 230 rad/s, with friction \
+         rising faster with speed (unchanged at 200 rad/s), which makes the gearbox's engine \
+         speeds of 220–360 rad/s less efficient than the generator set's 130–200 rad/s and \
+         puts the series vehicle ahead of the parallel one on WLTC. Everything else is the \
+         default parameter set of MODEL.md.\n\
          - The cycles are not the paper's: the urban cycle is a generated Monaco mission \
          picked by the rule above (the paper's is a SUMO cycle with a large elevation profile \
          whose route is not published), the real-driving cycle is a different recorded trip \
