@@ -216,7 +216,7 @@ mod tests {
         states
             .iter()
             .map(|&x| {
-                (0..stage.num_candidates())
+                (0..Stage::num_candidates(stage))
                     .filter_map(|c| stage.transition(c, x))
                     .map(|t| t.cost + row.interp(t.next_state))
                     .filter(|v| !v.is_nan())
@@ -263,6 +263,109 @@ mod tests {
                 // SAFETY: AVX-512F, DQ and VL are available (unit() checked them).
                 unsafe { min_over_candidates_avx512(&stage, &row, first, states, &mut out) };
                 assert_eq!(bits(&out), bits(&expected), "AVX-512 loop");
+            }
+        }
+    }
+
+    /// [`Curved`]'s candidates shared by two members: the first offers the
+    /// even ones at their cost, the second every one at twice the cost.
+    impl SharedStage for Curved {
+        fn num_candidates(&self) -> usize {
+            self.pull.len()
+        }
+        fn next_batch(&self, c: usize, states: &[f64], next: &mut [f64]) {
+            for (n, &x) in next.iter_mut().zip(states) {
+                *n = self.transition(c, x).map_or(f64::NAN, |t| t.next_state);
+            }
+        }
+        fn cost(&self, member: usize, c: usize) -> Option<f64> {
+            let g = (c as f64 * 0.37).sin();
+            match member {
+                0 => (c % 2 == 0).then_some(g),
+                _ => Some(2.0 * g),
+            }
+        }
+    }
+
+    #[test]
+    fn every_vector_width_gives_the_same_bits_for_a_family() {
+        let grid = StateGrid::linspace(0.0, 1.0, 101).unwrap();
+        let values = |m: f64| -> Vec<f64> {
+            grid.points()
+                .iter()
+                .map(|x| (7.0 * x + m).cos() + x * x)
+                .collect()
+        };
+        let rows = [
+            Row::new(
+                &grid,
+                &values(0.0),
+                Boundary {
+                    lo: 0.123,
+                    j_lo: 0.9,
+                    hi: 0.871,
+                    j_hi: 1.4,
+                },
+            ),
+            Row::new(
+                &grid,
+                &values(1.0),
+                Boundary {
+                    lo: 0.05,
+                    j_lo: 0.2,
+                    hi: 0.6,
+                    j_hi: 0.3,
+                },
+            ),
+        ];
+        let stage = Curved {
+            pull: (0..60).map(|i| -0.8 + 0.06 * i as f64).collect(),
+        };
+        let run = |f: &dyn Fn(&Curved, &[f64], &mut [Target<'_>])| {
+            let mut outs = [vec![0.0; 90], vec![0.0; 70]];
+            let [a, b] = &mut outs;
+            let mut targets = [
+                Target {
+                    member: 0,
+                    next: &rows[0],
+                    first: 5,
+                    out: a,
+                },
+                Target {
+                    member: 1,
+                    next: &rows[1],
+                    first: 20,
+                    out: b,
+                },
+            ];
+            f(&stage, grid.points(), &mut targets);
+            outs.map(|o| bits(&o))
+        };
+        let portable = run(&|s, p, t| min_over_shared_any(s, p, t));
+        assert!(portable
+            .iter()
+            .flatten()
+            .any(|&b| f64::from_bits(b).is_finite()));
+        assert!(portable
+            .iter()
+            .flatten()
+            .any(|&b| f64::from_bits(b).is_infinite()));
+        assert_eq!(
+            run(&|s, p, t| min_over_shared(s, p, t)),
+            portable,
+            "dispatched loop"
+        );
+        #[cfg(target_arch = "x86_64")]
+        {
+            if unit() != Unit::Baseline {
+                // SAFETY: AVX2 is available (unit() checked it).
+                let avx2 = run(&|s, p, t| unsafe { min_over_shared_avx2(s, p, t) });
+                assert_eq!(avx2, portable, "AVX2 loop");
+            }
+            if unit() == Unit::Avx512 {
+                // SAFETY: AVX-512F, DQ and VL are available (unit() checked them).
+                let avx512 = run(&|s, p, t| unsafe { min_over_shared_avx512(s, p, t) });
+                assert_eq!(avx512, portable, "AVX-512 loop");
             }
         }
     }
