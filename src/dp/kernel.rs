@@ -287,6 +287,9 @@ mod tests {
         }
     }
 
+    /// One copy of the family loop.
+    type SharedLoop = dyn Fn(&Curved, &[f64], &mut [Target<'_>]);
+
     #[test]
     fn every_vector_width_gives_the_same_bits_for_a_family() {
         let grid = StateGrid::linspace(0.0, 1.0, 101).unwrap();
@@ -321,7 +324,7 @@ mod tests {
         let stage = Curved {
             pull: (0..60).map(|i| -0.8 + 0.06 * i as f64).collect(),
         };
-        let run = |f: &dyn Fn(&Curved, &[f64], &mut [Target<'_>])| {
+        let run = |f: &SharedLoop| {
             let mut outs = [vec![0.0; 90], vec![0.0; 70]];
             let [a, b] = &mut outs;
             let mut targets = [
