@@ -244,7 +244,7 @@ struct WeightedFamily {
     offered: Vec<u64>,
     /// Where the union candidate's costs start in `costs` (one per member
     /// offering it, in member order).
-    first_cost: Vec<u32>,
+    first_cost: Vec<usize>,
     costs: Vec<f64>,
     step: BatteryStep,
 }
@@ -285,7 +285,7 @@ impl WeightedFamily {
                 }
                 family.p_batt.push(set.p_batt_w[i]);
                 family.offered.push(bits);
-                family.first_cost.push(family.costs.len() as u32);
+                family.first_cost.push(family.costs.len());
                 for (m, p) in members.iter().enumerate() {
                     if bits & (1 << m) != 0 {
                         family.costs.push(p.cost[cursor[m]]);
@@ -304,7 +304,7 @@ impl WeightedFamily {
 struct WeightedSharedStage<'a> {
     p_batt: &'a [f64],
     offered: &'a [u64],
-    first_cost: &'a [u32],
+    first_cost: &'a [usize],
     costs: &'a [f64],
     step: BatteryStep,
 }
@@ -328,7 +328,7 @@ impl SharedStage for WeightedSharedStage<'_> {
         let bit = 1u64 << member;
         (bits & bit != 0).then(|| {
             let rank = (bits & (bit - 1)).count_ones() as usize;
-            self.costs[self.first_cost[c] as usize + rank]
+            self.costs[self.first_cost[c] + rank]
         })
     }
 }
