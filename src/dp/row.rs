@@ -59,12 +59,6 @@ impl Row {
         }
     }
 
-    /// Whether x lies in the feasible interval (false for NaN).
-    #[inline(always)]
-    pub(super) fn inside(&self, x: f64) -> bool {
-        x >= self.bound.lo && x <= self.bound.hi
-    }
-
     /// The grid cell of x (index of its lower grid point).
     #[inline(always)]
     fn cell(&self, x: f64) -> usize {
@@ -96,14 +90,8 @@ impl Row {
     }
 }
 
-/// out_j = min(out_j, g_j + Ĩ[J](x'_j)) for the states first + j.
-///
-/// One candidate moves neighbouring states by almost the same amount, so
-/// the cell of x'_j is the cell of state j shifted by a constant over long
-/// runs of j. Each run is found by bisection and interpolated with
-/// contiguous loads (a loop the compiler vectorises); a run whose cells turn
-/// out not to follow the shift is redone point by point, so the result is
-/// exactly that of [`Row::interp`].
+/// out_j = min(out_j, g_j + Ĩ[J](x'_j)) for the states first + j, run by
+/// run ([`Runs`]), so the result is exactly that of [`Row::interp`].
 #[inline(always)]
 pub(super) fn accumulate(
     row: &Row,
@@ -112,57 +100,99 @@ pub(super) fn accumulate(
     g: impl Fn(usize) -> f64,
     out: &mut [f64],
 ) {
-    let n = xn.len();
-    let shift_of = |j: usize| row.cell(xn[j]) as isize - (first + j) as isize;
-    let mut j = 0;
-    while j < n {
-        if !row.inside(xn[j]) {
-            j += 1;
-            continue;
+    for (r, base, dense) in Runs::new(row, first, xn, (row.bound.lo, row.bound.hi)) {
+        let (xs, o) = (&xn[r.clone()], &mut out[r.clone()]);
+        let g = |m: usize| g(r.start + m);
+        if dense {
+            interpolate_run(row, base, xs, g, o);
+        } else {
+            interpolate_points(row, xs, g, o);
         }
-        let shift = shift_of(j);
-        let in_run = |m: usize| row.inside(xn[m]) && shift_of(m) == shift;
+    }
+}
+
+/// The runs of the next states `xn` of the grid points `first..` that lie
+/// in [lo, hi]: `(run, base, dense)`.
+///
+/// One candidate moves neighbouring states by almost the same amount, so
+/// the cell of x'_j is the cell of state j shifted by a constant over long
+/// runs of j. Each run is found by bisection; `base` is the cell of its
+/// first state, and `dense` tells whether every state of the run lies in
+/// its cell base + m (then the run can be interpolated with contiguous
+/// loads, a loop the compiler vectorises; else point by point). An
+/// iterator rather than a callback, so that the caller's loop body is
+/// compiled in the caller (with its vector unit).
+struct Runs<'a> {
+    grid: &'a Row,
+    first: usize,
+    xn: &'a [f64],
+    bounds: (f64, f64),
+    j: usize,
+}
+
+impl<'a> Runs<'a> {
+    #[inline(always)]
+    fn new(grid: &'a Row, first: usize, xn: &'a [f64], bounds: (f64, f64)) -> Self {
+        Runs {
+            grid,
+            first,
+            xn,
+            bounds,
+            j: 0,
+        }
+    }
+
+    #[inline(always)]
+    fn inside(&self, m: usize) -> bool {
+        let x = self.xn[m];
+        x >= self.bounds.0 && x <= self.bounds.1
+    }
+
+    #[inline(always)]
+    fn shift(&self, m: usize) -> isize {
+        self.grid.cell(self.xn[m]) as isize - (self.first + m) as isize
+    }
+}
+
+impl Iterator for Runs<'_> {
+    type Item = (std::ops::Range<usize>, usize, bool);
+
+    #[inline(always)]
+    fn next(&mut self) -> Option<Self::Item> {
+        let n = self.xn.len();
+        while self.j < n && !self.inside(self.j) {
+            self.j += 1;
+        }
+        let j = self.j;
+        if j == n {
+            return None;
+        }
+        let shift = self.shift(j);
         let (mut lo, mut hi) = (j, n);
         while hi - lo > 1 {
             let mid = lo + (hi - lo) / 2;
-            if in_run(mid) {
+            if self.inside(mid) && self.shift(mid) == shift {
                 lo = mid;
             } else {
                 hi = mid;
             }
         }
-        let end = hi;
-        let base = ((first + j) as isize + shift) as usize;
-        if !dense_run(row, base, &xn[j..end], |m| g(j + m), &mut out[j..end]) {
-            for m in j..end {
-                let v = g(m) + row.interp(xn[m]);
-                if v < out[m] {
-                    out[m] = v;
-                }
-            }
-        }
-        j = end;
+        self.j = hi;
+        let base = ((self.first + j) as isize + shift) as usize;
+        let dense = follows_cells(self.grid, base, &self.xn[j..hi], self.bounds);
+        Some((j..hi, base, dense))
     }
 }
 
-/// Interpolates a run whose next states lie in the cells base, base + 1, …;
-/// false (and `out` untouched) if one of them does not.
-///
-/// Two passes: the first only checks the cells, the second interpolates
-/// and takes the minimum in place (both loops vectorise).
+/// out_m = min(out_m, g_m + Ĩ[J](x'_m)), one [`Row::interp`] per state.
 #[inline(always)]
-fn dense_run(
-    row: &Row,
-    base: usize,
-    xn: &[f64],
-    g: impl Fn(usize) -> f64,
-    out: &mut [f64],
-) -> bool {
-    if !follows_cells(row, base, xn, (row.bound.lo, row.bound.hi)) {
-        return false;
+fn interpolate_points(row: &Row, xn: &[f64], g: impl Fn(usize) -> f64, out: &mut [f64]) {
+    for (m, (o, &x)) in out.iter_mut().zip(xn).enumerate() {
+        let v = g(m) + row.interp(x);
+        if v < *o {
+            *o = v;
+        }
     }
-    interpolate_run(row, base, xn, g, out);
-    true
 }
 
 /// Whether every next state in [lo, hi] lies in its cell base + m.
@@ -232,53 +262,26 @@ pub(super) fn accumulate_shared(
     let Some(&(t0, _)) = offers.first() else {
         return;
     };
-    let grid = targets[t0].next;
     let bounds = offers
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &(t, _)| {
             let r = &targets[t].next.bound;
             (a.min(r.lo), b.max(r.hi))
         });
-    let inside = |x: f64| x >= bounds.0 && x <= bounds.1;
-    let shift_of = |j: usize| grid.cell(xn[j]) as isize - (first + j) as isize;
-    let n = xn.len();
-    let mut j = 0;
-    while j < n {
-        if !inside(xn[j]) {
-            j += 1;
-            continue;
-        }
-        let shift = shift_of(j);
-        let (mut lo, mut hi) = (j, n);
-        while hi - lo > 1 {
-            let mid = lo + (hi - lo) / 2;
-            if inside(xn[mid]) && shift_of(mid) == shift {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        let base = ((first + j) as isize + shift) as usize;
-        let dense = follows_cells(grid, base, &xn[j..hi], bounds);
+    for (run, base, dense) in Runs::new(targets[t0].next, first, xn, bounds) {
         for &(ti, g) in offers {
             let t = &mut targets[ti];
             let from = t.first - first;
-            let (a, b) = (j.max(from), hi.min(from + t.out.len()));
+            let (a, b) = (run.start.max(from), run.end.min(from + t.out.len()));
             if a >= b {
                 continue;
             }
-            let out = &mut t.out[a - from..b - from];
+            let (xs, out) = (&xn[a..b], &mut t.out[a - from..b - from]);
             if dense {
-                interpolate_run(t.next, base + (a - j), &xn[a..b], |_| g, out);
+                interpolate_run(t.next, base + (a - run.start), xs, |_| g, out);
             } else {
-                for (o, &x) in out.iter_mut().zip(&xn[a..b]) {
-                    let v = g + t.next.interp(x);
-                    if v < *o {
-                        *o = v;
-                    }
-                }
+                interpolate_points(t.next, xs, |_| g, out);
             }
         }
-        j = hi;
     }
 }
