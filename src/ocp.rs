@@ -67,48 +67,41 @@ impl BatteryStep {
     }
 
     /// SoC' = SoC − (V_oc − √(V_oc² − 4R·P))/(2R)·Δt/Q (same as [`Battery::next_soc`]
-    /// for powers already within the power limits).
+    /// for powers already within the power limits); None where infeasible.
     #[inline(always)]
     fn next(&self, p: f64, soc: f64) -> Option<f64> {
+        let n = self.next_or_nan(p, soc);
+        (!n.is_nan()).then_some(n)
+    }
+
+    /// [`BatteryStep::next`] without a branch, NaN where infeasible (the
+    /// form the loops below vectorise).
+    #[inline(always)]
+    fn next_or_nan(&self, p: f64, soc: f64) -> f64 {
         let v = self.alpha * soc + self.beta;
         let disc = v * v - self.four_r * p;
-        if disc < 0.0 {
-            return None;
+        let i = (v - disc.max(0.0).sqrt()) * self.inv_two_r;
+        let ok = disc >= 0.0 && i >= self.i_min && i <= self.i_max;
+        if ok {
+            soc - i * self.dt_over_q
+        } else {
+            f64::NAN
         }
-        let i = (v - disc.sqrt()) * self.inv_two_r;
-        if i < self.i_min || i > self.i_max {
-            return None;
-        }
-        Some(soc - i * self.dt_over_q)
     }
 
-    /// Branch-free [`BatteryStep::next`] of every power at one SoC, NaN where
-    /// infeasible (the same operations, so the same bits).
+    /// [`BatteryStep::next_or_nan`] of every power at one SoC.
     #[inline(always)]
     fn next_from(&self, soc: f64, powers: &[f64], next: &mut [f64]) {
-        let v = self.alpha * soc + self.beta;
         for (&p, n) in powers.iter().zip(next.iter_mut()) {
-            let disc = v * v - self.four_r * p;
-            let i = (v - disc.max(0.0).sqrt()) * self.inv_two_r;
-            let ok = disc >= 0.0 && i >= self.i_min && i <= self.i_max;
-            *n = if ok {
-                soc - i * self.dt_over_q
-            } else {
-                f64::NAN
-            };
+            *n = self.next_or_nan(p, soc);
         }
     }
 
-    /// Branch-free batch of [`BatteryStep::next`] for one power, NaN where
-    /// infeasible (the same operations, so the same bits).
+    /// [`BatteryStep::next_or_nan`] of one power at a batch of SoCs.
     #[inline(always)]
     fn next_batch(&self, p: f64, states: &[f64], next: &mut [f64]) {
-        for (x, n) in states.iter().zip(next.iter_mut()) {
-            let v = self.alpha * x + self.beta;
-            let disc = v * v - self.four_r * p;
-            let i = (v - disc.max(0.0).sqrt()) * self.inv_two_r;
-            let ok = disc >= 0.0 && i >= self.i_min && i <= self.i_max;
-            *n = if ok { x - i * self.dt_over_q } else { f64::NAN };
+        for (&x, n) in states.iter().zip(next.iter_mut()) {
+            *n = self.next_or_nan(p, x);
         }
     }
 }
