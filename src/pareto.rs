@@ -90,6 +90,11 @@ pub struct SweepInput<'a> {
 }
 
 impl SweepInput<'_> {
+    /// Solves one weight.
+    fn solve(&self, w: f64) -> Result<OperatingPoint, OcpError> {
+        solve_weight(self.set, self.battery, self.dt, self.dp, w)
+    }
+
     /// Solves `weights` as one family per thread (contiguous chunks, so that
     /// neighbouring weights, whose staircases overlap most, share a pass).
     fn solve_all(&self, weights: &[f64]) -> Result<Vec<OperatingPoint>, OcpError> {
@@ -106,7 +111,7 @@ impl SweepInput<'_> {
 /// NOx stops falling, log-spaced fill points up to `min_points`, then S▲
 /// and the points near NOx₀ for S⁻⁻ ([`refine_at_nox`]).
 pub fn compute_front(input: &SweepInput, s: &SweepSettings) -> Result<Front, OcpError> {
-    let star = solve_weight(input.set, input.battery, input.dt, input.dp, 0.0)?;
+    let star = input.solve(0.0)?;
     let lambda_ref = star.h2_g / star.nox_g.max(1e-12);
     let mut points = vec![star];
     let mut hi = lambda_ref;
@@ -182,13 +187,7 @@ pub fn refine_at_nox(
             break;
         }
         let w = if a > 0.0 { (a * b).sqrt() } else { b / 4.0 };
-        front.insert(solve_weight(
-            input.set,
-            input.battery,
-            input.dt,
-            input.dp,
-            w,
-        )?);
+        front.insert(input.solve(w)?);
         added += 1;
     }
     Ok(added)
@@ -250,13 +249,7 @@ fn find_triangle(
         }
         let f = ((pa.nox_g - target) / (pa.nox_g - pb.nox_g)).clamp(0.05, 0.95);
         let w = (la + f * (lb - la)).exp();
-        front.insert(solve_weight(
-            input.set,
-            input.battery,
-            input.dt,
-            input.dp,
-            w,
-        )?);
+        front.insert(input.solve(w)?);
     }
     let (h2, nox) = interpolate_at_nox(&front.points, target);
     front.triangle_h2_g = h2;

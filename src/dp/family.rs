@@ -118,12 +118,13 @@ fn backward<F: Family>(
         })
         .collect();
     for k in (0..n_stages).rev() {
-        let preps: Vec<Option<StagePrep>> = members
+        let stages: Vec<_> = members.iter().map(|p| p.stage(k)).collect();
+        let preps: Vec<Option<StagePrep>> = stages
             .iter()
             .zip(&tables)
-            .map(|(p, t)| {
+            .map(|(stage, t)| {
                 let next = &t.values[(k + 1) * n..(k + 2) * n];
-                StagePrep::new(&p.stage(k), grid, next, t.bounds[k + 1])
+                StagePrep::new(stage, grid, next, t.bounds[k + 1])
             })
             .collect();
         let mut targets: Vec<Target<'_>> = tables
@@ -132,7 +133,7 @@ fn backward<F: Family>(
             .enumerate()
             .filter_map(|(m, (t, prep))| {
                 let prep = prep.as_ref()?;
-                t.evaluated += (prep.inside.len() * members[m].stage(k).num_candidates()) as u64;
+                t.evaluated += (prep.inside.len() * stages[m].num_candidates()) as u64;
                 Some(Target {
                     member: m,
                     next: &prep.next,
@@ -142,9 +143,9 @@ fn backward<F: Family>(
             })
             .collect();
         min_over_shared(&family.shared(k), grid.points(), &mut targets);
-        for ((p, t), prep) in members.iter().zip(tables.iter_mut()).zip(&preps) {
+        for ((stage, t), prep) in stages.iter().zip(tables.iter_mut()).zip(&preps) {
             if let Some(prep) = prep {
-                t.bounds[k] = prep.boundary(&p.stage(k));
+                t.bounds[k] = prep.boundary(stage);
             }
         }
     }
