@@ -137,12 +137,11 @@ pub fn evaluate_arch(
         dp: &settings.dp,
         nox_0_g: base.nox_g,
     };
-    let ocp = |cause| EvalError::Ocp {
+    let front = compute_front(&input, &settings.sweep).map_err(|cause| EvalError::Ocp {
         mission: mission.name.clone(),
         arch,
         cause,
-    };
-    let front = compute_front(&input, &settings.sweep).map_err(ocp)?;
+    })?;
     let kpis = Kpis::new(&front, base.h2_g, base.nox_g);
     Ok(ArchResult {
         arch,

@@ -466,11 +466,7 @@ impl Builder<'_> {
 /// Pareto staircase (H2 rising, NOx falling) answers that by bisection:
 /// O(n log n) instead of O(n²).
 fn pareto_3d(mut c: Vec<Cand>) -> Vec<Cand> {
-    c.sort_by(|a, b| {
-        a.p.total_cmp(&b.p)
-            .then(a.h2.total_cmp(&b.h2))
-            .then(a.nox.total_cmp(&b.nox))
-    });
+    sort_by_power_h2_nox(&mut c);
     let mut kept: Vec<Cand> = Vec::with_capacity(c.len());
     let mut stairs = Staircase::default();
     for x in c {
@@ -480,6 +476,15 @@ fn pareto_3d(mut c: Vec<Cand>) -> Vec<Cand> {
         }
     }
     kept
+}
+
+/// Sorts by P_b, then H2, then NOx (the order in which dominance is decided).
+fn sort_by_power_h2_nox(c: &mut [Cand]) {
+    c.sort_by(|a, b| {
+        a.p.total_cmp(&b.p)
+            .then(a.h2.total_cmp(&b.h2))
+            .then(a.nox.total_cmp(&b.nox))
+    });
 }
 
 /// The (H2, NOx) points not dominated by one another, by H2 ascending
@@ -513,11 +518,7 @@ mod tests {
     /// The O(n²) definition: x is kept when no earlier candidate (in the
     /// sorted order) is no worse in P_b, H2 and NOx.
     fn pareto_brute(mut c: Vec<Cand>) -> Vec<Cand> {
-        c.sort_by(|a, b| {
-            a.p.total_cmp(&b.p)
-                .then(a.h2.total_cmp(&b.h2))
-                .then(a.nox.total_cmp(&b.nox))
-        });
+        sort_by_power_h2_nox(&mut c);
         let mut kept: Vec<Cand> = Vec::new();
         for x in c {
             if !kept
