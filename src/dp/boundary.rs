@@ -60,7 +60,8 @@ impl Boundary {
 
 /// Best candidate at `x` against Ĩ[J_k+1], lowest candidate on ties.
 #[inline(always)]
-fn best<S: Stage>(stage: &S, nc: usize, row: &Row, x: f64) -> (f64, usize, Option<Transition>) {
+fn best<S: Stage>(stage: &S, row: &Row, x: f64) -> (f64, usize, Option<Transition>) {
+    let nc = stage.num_candidates();
     let (mut next, mut cost) = (vec![0.0; nc], vec![0.0; nc]);
     stage.transitions_from(x, &mut next, &mut cost);
     let mut best = f64::INFINITY;
@@ -224,12 +225,11 @@ impl StagePrep {
 
     /// The stage's feasible interval and the cost-to-go on its ends.
     pub(super) fn boundary<S: Stage>(&self, stage: &S) -> Boundary {
-        let nc = stage.num_candidates();
         Boundary {
             lo: self.x_l,
-            j_lo: best(stage, nc, &self.next, self.x_l).0,
+            j_lo: best(stage, &self.next, self.x_l).0,
             hi: self.x_h,
-            j_hi: best(stage, nc, &self.next, self.x_h).0,
+            j_hi: best(stage, &self.next, self.x_h).0,
         }
     }
 }
@@ -332,14 +332,9 @@ pub(super) fn finish<P: Problem>(
 /// Fallback of the forward pass where the true state sees no candidate with
 /// a finite cost-to-go (the candidates jump over the next feasible
 /// interval): the feasible candidate landing closest to that interval.
-fn closest_to_interval<S: Stage>(
-    stage: &S,
-    nc: usize,
-    b: &Boundary,
-    x: f64,
-) -> Option<(usize, Transition)> {
+fn closest_to_interval<S: Stage>(stage: &S, b: &Boundary, x: f64) -> Option<(usize, Transition)> {
     let miss = |t: &Transition| (b.lo - t.next_state).max(t.next_state - b.hi).max(0.0);
-    (0..nc)
+    (0..stage.num_candidates())
         .filter_map(|c| stage.transition(c, x).map(|t| (c, t)))
         .min_by(|a, b| {
             miss(&a.1)
@@ -365,12 +360,11 @@ fn forward<P: Problem>(
     let mut first_miss = None;
     for k in 0..n_stages {
         let stage = problem.stage(k);
-        let nc = stage.num_candidates();
         let row = Row::new(grid, &values[(k + 1) * n..(k + 2) * n], bounds[k + 1]);
-        let (v, c, tr) = best(&stage, nc, &row, x);
+        let (v, c, tr) = best(&stage, &row, x);
         let (c, tr) = match tr.filter(|_| v.is_finite()) {
             Some(tr) => (c, tr),
-            None => match closest_to_interval(&stage, nc, &bounds[k + 1], x) {
+            None => match closest_to_interval(&stage, &bounds[k + 1], x) {
                 Some(ct) => {
                     first_miss.get_or_insert((k, x));
                     ct
