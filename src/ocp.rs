@@ -12,7 +12,7 @@
 //! can be optimal: sorted by P_b, a candidate is kept only if its weighted
 //! cost is below that of every candidate that charges more.
 //!
-//! Several weights are solved together as a [`WeightedFamily`]: the SoC
+//! Several weights are solved together as one family ([`solve_weights`]): the SoC
 //! step of a candidate does not depend on λ_N, so the backward pass computes
 //! it once for all of them ([`dp::family`]); each weight's result is
 //! bit-identical to its own solve.
@@ -157,7 +157,7 @@ impl dp::Stage for WeightedStage<'_> {
     }
 
     /// The candidates are sorted by P_b and SoC' falls with P_b (weakly, also
-    /// in floating point: every operation of [`BatteryStep::next`] is
+    /// in floating point: every operation of the battery step is
     /// monotone), while the feasible ones form one run (I_b rises with P_b):
     /// the highest SoC' is that of the first feasible candidate, the lowest
     /// that of the last.

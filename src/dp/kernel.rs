@@ -47,65 +47,56 @@ pub fn vector_width() -> &'static str {
     }
 }
 
-/// out_i = min_c [g(x_i, c) + Ĩ[J_k+1](f(x_i, c))] for the grid states
-/// `states` = grid points `first..first + states.len()`.
-pub(super) fn min_over_candidates<S: Stage>(
-    stage: &S,
-    next: &Row,
-    first: usize,
-    states: &[f64],
-    out: &mut [f64],
-) {
-    match unit() {
-        // SAFETY: unit() found every feature this copy is compiled with.
-        #[cfg(target_arch = "x86_64")]
-        Unit::Avx512 => unsafe { min_over_candidates_avx512(stage, next, first, states, out) },
-        // SAFETY: as above.
-        #[cfg(target_arch = "x86_64")]
-        Unit::Avx2 => unsafe { min_over_candidates_avx2(stage, next, first, states, out) },
-        _ => min_over_candidates_any(stage, next, first, states, out),
-    }
-}
+/// Defines `$name`, which runs `$body` (an `#[inline(always)]` loop)
+/// compiled for the CPU's widest unit: `$avx512` and `$avx2` are copies of
+/// it compiled with those target features, picked by [`unit`].
+macro_rules! dispatched {
+    (
+        $(#[$doc:meta])*
+        fn $name:ident<S: $bound:path>($($arg:ident: $ty:ty),*)
+            = $body:ident in $avx512:ident, $avx2:ident
+    ) => {
+        $(#[$doc])*
+        pub(super) fn $name<S: $bound>($($arg: $ty),*) {
+            match unit() {
+                // SAFETY: unit() found every feature this copy is compiled with.
+                #[cfg(target_arch = "x86_64")]
+                Unit::Avx512 => unsafe { $avx512($($arg),*) },
+                // SAFETY: as above.
+                #[cfg(target_arch = "x86_64")]
+                Unit::Avx2 => unsafe { $avx2($($arg),*) },
+                _ => $body($($arg),*),
+            }
+        }
 
-/// A copy of an `#[inline(always)]` loop compiled with extra target features.
-macro_rules! compiled_for {
-    ($name:ident, $features:literal, $body:ident, $bound:path, ($($arg:ident: $ty:ty),*)) => {
         #[cfg(target_arch = "x86_64")]
-        #[target_feature(enable = $features)]
-        unsafe fn $name<S: $bound>($($arg: $ty),*) {
+        #[target_feature(enable = "avx512f,avx512dq,avx512vl,avx2,avx")]
+        unsafe fn $avx512<S: $bound>($($arg: $ty),*) {
+            $body($($arg),*)
+        }
+
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx2,avx")]
+        unsafe fn $avx2<S: $bound>($($arg: $ty),*) {
             $body($($arg),*)
         }
     };
 }
 
-compiled_for!(
-    min_over_candidates_avx512,
-    "avx512f,avx512dq,avx512vl,avx2,avx",
-    min_over_candidates_any,
-    Stage,
-    (stage: &S, next: &Row, first: usize, states: &[f64], out: &mut [f64])
-);
-compiled_for!(
-    min_over_candidates_avx2,
-    "avx2,avx",
-    min_over_candidates_any,
-    Stage,
-    (stage: &S, next: &Row, first: usize, states: &[f64], out: &mut [f64])
-);
-compiled_for!(
-    min_over_shared_avx512,
-    "avx512f,avx512dq,avx512vl,avx2,avx",
-    min_over_shared_any,
-    SharedStage,
-    (stage: &S, points: &[f64], targets: &mut [Target<'_>])
-);
-compiled_for!(
-    min_over_shared_avx2,
-    "avx2,avx",
-    min_over_shared_any,
-    SharedStage,
-    (stage: &S, points: &[f64], targets: &mut [Target<'_>])
-);
+dispatched! {
+    /// out_i = min_c [g(x_i, c) + Ĩ[J_k+1](f(x_i, c))] for the grid states
+    /// `states` = grid points `first..first + states.len()`.
+    fn min_over_candidates<S: Stage>(stage: &S, next: &Row, first: usize, states: &[f64], out: &mut [f64])
+        = min_over_candidates_any in min_over_candidates_avx512, min_over_candidates_avx2
+}
+
+dispatched! {
+    /// For every target m: out_i = min_c [g_m(c) + Ĩ[J_m,k+1](f_k(x_i, c))] over
+    /// the candidates member m offers, with f_k computed once per candidate
+    /// for all members (`points` is the whole grid).
+    fn min_over_shared<S: SharedStage>(stage: &S, points: &[f64], targets: &mut [Target<'_>])
+        = min_over_shared_any in min_over_shared_avx512, min_over_shared_avx2
+}
 
 /// The loop itself; inlined into each of the feature-specific copies.
 /// Candidate-major order: the inner loops over states have no dependency
@@ -127,25 +118,6 @@ fn min_over_candidates_any<S: Stage>(
             BatchCost::Uniform(g) => accumulate(next, first, &x_next, |_| g, out),
             BatchCost::PerState => accumulate(next, first, &x_next, |m| cost[m], out),
         }
-    }
-}
-
-/// For every target m: out_i = min_c [g_m(c) + Ĩ[J_m,k+1](f_k(x_i, c))] over
-/// the candidates member m offers, with f_k computed once per candidate
-/// for all members (`points` is the whole grid).
-pub(super) fn min_over_shared<S: SharedStage>(
-    stage: &S,
-    points: &[f64],
-    targets: &mut [Target<'_>],
-) {
-    match unit() {
-        // SAFETY: unit() found every feature this copy is compiled with.
-        #[cfg(target_arch = "x86_64")]
-        Unit::Avx512 => unsafe { min_over_shared_avx512(stage, points, targets) },
-        // SAFETY: as above.
-        #[cfg(target_arch = "x86_64")]
-        Unit::Avx2 => unsafe { min_over_shared_avx2(stage, points, targets) },
-        _ => min_over_shared_any(stage, points, targets),
     }
 }
 
