@@ -2,7 +2,7 @@
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use h2hev::study::Shard;
-use h2hev::vehicle::Arch;
+use h2hev::vehicle::{Arch, Convention};
 use std::path::PathBuf;
 
 /// Optimal H2–NOx trade-off of hydrogen hybrid vehicles on driving missions.
@@ -40,6 +40,8 @@ pub enum Command {
     Plot(PlotCommand),
     /// The paper's study: WLTC fronts, equal-NOx comparisons and Table 5 (report in --out).
     Paper(PaperArgs),
+    /// Calibrate vehicle parameters against published targets (Nelder–Mead; resumable).
+    Calibrate(CalibrateArgs),
 }
 
 /// `h2hev cycles ...`
@@ -81,6 +83,20 @@ pub struct GenerateArgs {
     /// SUMO log file (default: a temporary file).
     #[arg(long)]
     pub log: Option<PathBuf>,
+    /// Missions start on the car edge nearest to this place (LON,LAT, WGS 84
+    /// degrees); with LON,LAT,RADIUS_M on one drawn within the radius (m).
+    /// Default: a random car edge.
+    #[arg(long, value_name = "LON,LAT[,RADIUS_M]")]
+    pub from: Option<String>,
+    /// Missions pass the car edges nearest to these places, in order
+    /// (separated by ';'). With --from/--to/--via, routes are the fastest
+    /// chain through the places instead of random 10-40 min chains.
+    #[arg(long, value_name = "LON,LAT[,R][;LON,LAT[,R]...]")]
+    pub via: Option<String>,
+    /// Missions end on the car edge nearest to this place (LON,LAT[,RADIUS_M]).
+    /// Default: a random car edge.
+    #[arg(long, value_name = "LON,LAT[,RADIUS_M]")]
+    pub to: Option<String>,
 }
 
 /// Options shared by commands that evaluate vehicles.
@@ -89,6 +105,11 @@ pub struct ModelArgs {
     /// Vehicle parameter file (TOML; `h2hev vehicle dump` writes the defaults).
     #[arg(long)]
     pub vehicle: Option<PathBuf>,
+    /// Modelling convention: `fair` (the parameter set as given; the default of
+    /// every command but `paper`) or `paper` (base vehicle without auxiliary
+    /// load, inertia m·a; the default of `paper`).
+    #[arg(long, value_enum)]
+    pub convention: Option<Convention>,
     /// Altitude smoothing window for the grade, m.
     #[arg(long, default_value_t = 30.0)]
     pub grade_window_m: f64,
@@ -326,6 +347,33 @@ pub struct PaperArgs {
     /// Grid options.
     #[command(flatten)]
     pub grid: GridArgs,
+}
+
+/// `h2hev calibrate`
+#[derive(Args, Debug)]
+pub struct CalibrateArgs {
+    /// Calibration spec (TOML): [search], [[parameter]], [[target]], [[constraint]];
+    /// see calibration/paper.toml.
+    pub spec: PathBuf,
+    /// Output folder: evaluations.csv (the log), best.toml, residuals.csv,
+    /// sensitivity.csv, conflicts.csv, README.md.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Continue the run in --out (evaluations in its log are not repeated).
+    #[arg(long)]
+    pub resume: bool,
+    /// Start vehicle (TOML; default: the built-in parameter set).
+    #[arg(long)]
+    pub vehicle: Option<PathBuf>,
+    /// Urban cycle of the `urban.*` targets (default: the built-in one).
+    #[arg(long)]
+    pub urban: Option<PathBuf>,
+    /// Override search.max_evals of the spec.
+    #[arg(long)]
+    pub max_evals: Option<usize>,
+    /// Worker threads (0: one per core).
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
 }
 
 /// `h2hev bench`

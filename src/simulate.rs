@@ -9,8 +9,10 @@
 //! (kick-down) as long as the engine speed stays below ω_e,max.
 //!
 //! Auxiliaries: the alternator has to deliver the whole mission's auxiliary
-//! energy P_aux·T while the engine runs, so its input power while firing is
-//! P_alt = P_aux·(T/T_on)/η_alt (the 12 V buffer covers engine-off time).
+//! energy P_aux,base·T while the engine runs, so its input power while firing
+//! is P_alt = P_aux,base·(T/T_on)/η_alt (the 12 V buffer covers engine-off
+//! time). P_aux,base is `driveline.base_aux_power_w` (0 under the paper's
+//! convention, see [`crate::vehicle::Convention`]).
 
 use crate::mission::{Mission, WheelDemand};
 use crate::vehicle::{Arch, VehicleParams};
@@ -140,7 +142,8 @@ pub fn simulate_base(
     } else {
         mission.len() as f64 / on as f64
     };
-    let p_alt = params.driveline.aux_power_w * aux_scale / params.driveline.alternator_efficiency;
+    let p_alt =
+        params.driveline.base_aux_power_w * aux_scale / params.driveline.alternator_efficiency;
     let mut energy = EnergyBalance::default();
     let mut trace = Vec::with_capacity(mission.len());
     for k in 0..mission.len() {

@@ -8,6 +8,7 @@ use h2hev::kpi::Kpis;
 use h2hev::mission::Mission;
 use h2hev::report::plots::{tradeoff_svg, FrontSeries};
 use h2hev::simulate::{simulate_base, Simulation};
+use h2hev::vehicle::Convention;
 use h2hev::vehicle::{Arch, VehicleParams};
 use serde::Serialize;
 use std::process::ExitCode;
@@ -132,7 +133,7 @@ fn solve(
 
 pub fn run(a: FrontArgs) -> Result<ExitCode> {
     let archs = parse_archs(&a.arch)?;
-    let params = load_params(&a.model)?;
+    let params = load_params(&a.model, Convention::Fair)?;
     let settings = settings_from(&a.model, &a.grid)?;
     let mission = load_mission(&a.file, &settings)?;
     let base = simulate_base(&params, &mission)?;

@@ -1,6 +1,7 @@
 //! Implementations of the commands: load inputs, call the library, print.
 
 mod bench;
+mod calibrate;
 mod cycles;
 mod front;
 mod mission;
@@ -16,7 +17,7 @@ use anyhow::{Context, Result};
 use h2hev::cycle::Cycle;
 use h2hev::evaluate::Settings;
 use h2hev::mission::Mission;
-use h2hev::vehicle::VehicleParams;
+use h2hev::vehicle::{Convention, VehicleParams};
 use std::path::Path;
 use std::process::ExitCode;
 
@@ -33,15 +34,18 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Table(a) => table::run(a),
         Command::Plot(c) => plot::run(c),
         Command::Paper(a) => paper::run(a),
+        Command::Calibrate(a) => calibrate::run(a),
     }
 }
 
-/// The parameter set of `--vehicle`, or the defaults.
-pub fn load_params(model: &ModelArgs) -> Result<VehicleParams> {
-    match &model.vehicle {
-        Some(p) => Ok(VehicleParams::load(p)?),
-        None => Ok(VehicleParams::default()),
-    }
+/// The parameter set of `--vehicle` (or the defaults) under `--convention`
+/// (or `default` when the option is absent).
+pub fn load_params(model: &ModelArgs, default: Convention) -> Result<VehicleParams> {
+    let params = match &model.vehicle {
+        Some(p) => VehicleParams::load(p)?,
+        None => VehicleParams::default(),
+    };
+    Ok(model.convention.unwrap_or(default).apply(&params))
 }
 
 /// Reads a cycle file and builds its mission.

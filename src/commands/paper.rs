@@ -8,6 +8,7 @@ use h2hev::paper::{
     paper_cycles, read_index, run_paper, run_summary, select_urban, urban_cycle, write_report,
     PaperError, URBAN_RULE,
 };
+use h2hev::vehicle::Convention;
 use std::process::ExitCode;
 
 pub fn run(a: PaperArgs) -> Result<ExitCode> {
@@ -29,7 +30,7 @@ pub fn run(a: PaperArgs) -> Result<ExitCode> {
         println!("{}", pick.mission_id);
         return Ok(ExitCode::SUCCESS);
     }
-    let params = load_params(&a.model)?;
+    let params = load_params(&a.model, Convention::Paper)?;
     let settings = settings_from(&a.model, &a.grid)?;
     let urban = match &a.urban {
         Some(p) => Cycle::read_csv(p)?,

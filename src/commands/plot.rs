@@ -11,6 +11,7 @@ use h2hev::report::plots::{
 use h2hev::simulate::simulate_base;
 use h2hev::study::{read_rows, StudyRow};
 use h2hev::vehicle::Arch;
+use h2hev::vehicle::Convention;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -35,7 +36,7 @@ pub fn run(c: PlotCommand) -> Result<ExitCode> {
                 arch != Arch::Base,
                 "--arch base: the base vehicle has no optimal calibrations; choose mixed, series or parallel"
             );
-            let params = load_params(&model)?;
+            let params = load_params(&model, Convention::Fair)?;
             let settings = settings_from(&model, &grid)?;
             let mission = load_mission(&file, &settings)?;
             let base = simulate_base(&params, &mission)?;

@@ -6,13 +6,14 @@ use anyhow::{bail, Context, Result};
 use h2hev::evaluate::Settings;
 use h2hev::simulate::{simulate_base, write_trace};
 use h2hev::vehicle::Arch;
+use h2hev::vehicle::Convention;
 use std::process::ExitCode;
 
 pub fn run(a: SimulateArgs) -> Result<ExitCode> {
     if a.arch != Arch::Base {
         bail!("`simulate` runs the base vehicle only; the {} vehicle has controls to optimise: use `h2hev front {} --arch {}`", a.arch, a.file.display(), a.arch);
     }
-    let params = load_params(&a.model)?;
+    let params = load_params(&a.model, Convention::Fair)?;
     let mut settings = Settings::standard();
     settings.grade_window_m = a.model.grade_window_m;
     let mission = load_mission(&a.file, &settings)?;

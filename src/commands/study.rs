@@ -5,6 +5,7 @@ use super::{load_params, settings_from};
 use crate::cli::StudyArgs;
 use anyhow::Result;
 use h2hev::study::{collect_inputs, run_study, Progress, StudyConfig};
+use h2hev::vehicle::Convention;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::process::ExitCode;
@@ -77,7 +78,7 @@ impl Reporter {
 
 pub fn run(a: StudyArgs) -> Result<ExitCode> {
     let archs = parse_archs(&a.arch)?;
-    let params = load_params(&a.model)?;
+    let params = load_params(&a.model, Convention::Fair)?;
     let settings = settings_from(&a.model, &a.grid)?;
     let inputs = collect_inputs(&a.inputs)?;
     let cfg = StudyConfig {

@@ -31,8 +31,13 @@ pub struct Driveline {
     pub mixed_clutch_ratio: f64,
     /// Mixed vehicle clutch path efficiency.
     pub mixed_clutch_efficiency: f64,
-    /// Constant auxiliary power P_aux, W.
+    /// Constant auxiliary power P_aux of the hybrids, drawn from the HV
+    /// battery (paper eq. 20: P_b = P_mot + P_gen + P_aux), W.
     pub aux_power_w: f64,
+    /// Constant auxiliary power of the base vehicle, delivered through the
+    /// alternator as extra engine load, W (fair default: the hybrids' P_aux;
+    /// the paper's base vehicle carries none, see [`crate::vehicle::Convention`]).
+    pub base_aux_power_w: f64,
     /// Alternator efficiency of the base vehicle (aux load on the engine).
     pub alternator_efficiency: f64,
 }
@@ -52,6 +57,7 @@ impl Default for Driveline {
             mixed_clutch_ratio: 0.6564,
             mixed_clutch_efficiency: 0.98,
             aux_power_w: 500.0,
+            base_aux_power_w: 500.0,
             alternator_efficiency: 0.65,
         }
     }
@@ -113,6 +119,12 @@ impl Driveline {
             check_range(k, v, 0.1, 1.0)?;
         }
         check_range("driveline.aux_power_w", self.aux_power_w, 0.0, 1e5)?;
+        check_range(
+            "driveline.base_aux_power_w",
+            self.base_aux_power_w,
+            0.0,
+            1e5,
+        )?;
         if self.gear_ratios.is_empty()
             || self
                 .gear_ratios

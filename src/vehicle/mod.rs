@@ -2,7 +2,9 @@
 
 pub mod architecture;
 pub mod candidates;
+pub mod convention;
 pub mod params;
 
 pub use architecture::Arch;
+pub use convention::Convention;
 pub use params::{Masses, Road, VehicleParams};

@@ -8,6 +8,7 @@ pub fn h2hev() -> Command {
 }
 
 /// A coarse DP and control grid: fast; the numbers are not the point.
+#[allow(dead_code)] // not every test crate uses it
 pub const COARSE_GRID: [&str; 8] = [
     "--soc-step",
     "0.005",

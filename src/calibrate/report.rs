@@ -1,0 +1,210 @@
+//! The files of a calibration: `best.toml`, `residuals.csv`,
+//! `sensitivity.csv`, `conflicts.csv` and `README.md`.
+
+use super::run::CalibrationResult;
+use super::spec::CalibrationSpec;
+use super::{num, CalibrateError};
+use crate::report::tables::{Cell, Column, Format, Table};
+use crate::study::write_atomic;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+fn col(name: &str, numeric: bool) -> Column {
+    Column {
+        md: name.into(),
+        tex: name.into(),
+        csv: name.into(),
+        csv_only: false,
+        numeric,
+    }
+}
+
+fn t(s: impl Into<String>) -> Cell {
+    Cell::Text(s.into())
+}
+
+/// Target, published value, tolerance, ours at the start and at the best
+/// point (fine grid), and whether each is met.
+pub fn residual_table(spec: &CalibrationSpec, res: &CalibrationResult) -> Table {
+    let columns = [
+        "target",
+        "paper",
+        "tol",
+        "start",
+        "best",
+        "best − paper",
+        "met",
+    ]
+    .iter()
+    .enumerate()
+    .map(|(i, n)| col(n, (1..=5).contains(&i)))
+    .collect();
+    let rows = spec
+        .targets
+        .iter()
+        .enumerate()
+        .map(|(i, tg)| {
+            vec![
+                t(tg.kpi.to_string()),
+                t(num(tg.value)),
+                t(num(tg.tol)),
+                t(num(res.start.y[i])),
+                t(num(res.best.y[i])),
+                t(num(res.best.y[i] - tg.value)),
+                t(if res.best.met(spec, i) { "yes" } else { "no" }),
+            ]
+        })
+        .collect();
+    Table {
+        caption: "Residuals on the re-check grid".into(),
+        columns,
+        rows,
+    }
+}
+
+/// Change of every target KPI over 10 % of each parameter's range.
+pub fn sensitivity_table(spec: &CalibrationSpec, res: &CalibrationResult) -> Table {
+    let mut columns = vec![col("parameter", false), col("best", true)];
+    columns.extend(spec.targets.iter().map(|tg| col(&tg.kpi.to_string(), true)));
+    let rows = spec
+        .parameters
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let mut r = vec![t(p.key.clone()), t(num(res.best.x[i]))];
+            r.extend(res.sensitivity.per_tenth[i].iter().map(|v| t(num(*v))));
+            r
+        })
+        .collect();
+    Table {
+        caption: "Change of every target KPI over 10 % of each parameter's range".into(),
+        columns,
+        rows,
+    }
+}
+
+/// The conflicting pairs.
+pub fn conflict_table(spec: &CalibrationSpec, res: &CalibrationResult) -> Table {
+    let names = [
+        "target a",
+        "target b",
+        "evals meeting a",
+        "evals meeting b",
+        "evals meeting both",
+        "best joint max r/tol",
+        "at eval",
+        "cos(descent a, descent b)",
+    ];
+    let columns = names
+        .iter()
+        .enumerate()
+        .map(|(i, n)| col(n, i >= 2))
+        .collect();
+    let rows = res
+        .conflicts
+        .iter()
+        .map(|c| {
+            vec![
+                t(spec.targets[c.pair.0].kpi.to_string()),
+                t(spec.targets[c.pair.1].kpi.to_string()),
+                Cell::Int(c.met.0),
+                Cell::Int(c.met.1),
+                Cell::Int(c.met.2),
+                t(num(c.best_joint.0)),
+                Cell::Int(c.best_joint.1),
+                t(num(c.cosine)),
+            ]
+        })
+        .collect();
+    Table {
+        caption: "Conflicting targets".into(),
+        columns,
+        rows,
+    }
+}
+
+fn readme(
+    spec: &CalibrationSpec,
+    res: &CalibrationResult,
+    command: &str,
+    tables: &[(&str, &Table)],
+) -> String {
+    let met = (0..spec.targets.len())
+        .filter(|&i| res.best.met(spec, i))
+        .count();
+    let mut s = String::new();
+    let _ = writeln!(s, "# Calibration\n");
+    let _ = writeln!(
+        s,
+        "Written by `{command}` ({} {}). Search: {}; {} search, {} re-check and {} sensitivity \
+         evaluations in the log; this invocation took {:.0} s. Convention: {}.\n",
+        env!("CARGO_PKG_NAME"),
+        env!("CARGO_PKG_VERSION"),
+        res.stop,
+        res.evaluations.0,
+        res.evaluations.1,
+        res.evaluations.2,
+        res.wall_s,
+        spec.search.convention.describe()
+    );
+    let _ = writeln!(
+        s,
+        "Best set on the re-check grid: cost {} (start: {}), {met} of {} targets met. \
+         The vehicle file is [best.toml](best.toml).\n",
+        num(res.best.cost),
+        num(res.start.cost),
+        spec.targets.len()
+    );
+    for (title, table) in tables {
+        let _ = writeln!(s, "## {title}\n\n{}", table.render(Format::Markdown));
+    }
+    let _ = writeln!(
+        s,
+        "Residuals: cost = Σ w·((ours − paper)/tol)²; met when |ours − paper| ≤ tol. \
+         Sensitivities: central differences on the search grid, change of each KPI over 10 % \
+         of the parameter's range. Conflicts: pairs no feasible search evaluation met together, \
+         or whose descent directions at the best point oppose each other (cosine < 0) while \
+         neither is met."
+    );
+    s
+}
+
+/// Writes the files into `out`; returns them.
+pub fn write_files(
+    spec: &CalibrationSpec,
+    res: &CalibrationResult,
+    out: &Path,
+    command: &str,
+) -> Result<Vec<PathBuf>, CalibrateError> {
+    let residuals = residual_table(spec, res);
+    let sens = sensitivity_table(spec, res);
+    let conf = conflict_table(spec, res);
+    let mut files = Vec::new();
+    let mut put = |name: &str, text: String| -> Result<(), CalibrateError> {
+        let p = out.join(name);
+        write_atomic(&p, text.as_bytes()).map_err(|e| CalibrateError::Io {
+            path: p.display().to_string(),
+            cause: std::io::Error::other(e.to_string()),
+        })?;
+        files.push(p);
+        Ok(())
+    };
+    put(
+        "best.toml",
+        format!(
+            "# Calibrated by `{command}` (cost {}).\n{}",
+            num(res.best.cost),
+            res.best_params.to_toml_string()
+        ),
+    )?;
+    put("residuals.csv", residuals.render(Format::Csv))?;
+    put("sensitivity.csv", sens.render(Format::Csv))?;
+    put("conflicts.csv", conf.render(Format::Csv))?;
+    let tables = [
+        ("Residuals", &residuals),
+        ("Sensitivities (change per 10 % of the range)", &sens),
+        ("Conflicting targets", &conf),
+    ];
+    put("README.md", readme(spec, res, command, &tables))?;
+    Ok(files)
+}
