@@ -10,8 +10,8 @@ Usage (after `bash scripts/setup.sh`):
 Every network is built in three steps:
   1. netconvert reads the source (OSM + GeoTIFF, or a SUMO net) and writes
      plain XML (nodes, edges, connections, traffic lights, types);
-  2. Python sets z on every node and every edge shape point (Monaco: DEM
-     artefact repair; Berlin: synthetic terrain);
+  2. Python sets z on every node and every edge shape point (Monaco, Andorra:
+     DEM artefact repair; Berlin: synthetic terrain);
   3. netconvert rebuilds the network from the edited plain XML.
 The output is made byte-reproducible by replacing netconvert's header comment
 (date, absolute paths) with a fixed one and gzipping with a zero timestamp.
@@ -31,14 +31,23 @@ import tempfile
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Callable
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from lane_heights import relevel_lanes  # noqa: E402
+from net_grades import format_stats, grade_stats  # noqa: E402
+from srtm import void_filled_geotiff  # noqa: E402
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
 NETWORKS_DIR = REPO_ROOT / "sumo-networks"
 
-# Along-network Gaussian smoothing of the Monaco DEM heights (metres).
+# Along-network Gaussian smoothing of the DEM heights (metres). Andorra's roads run
+# across 30-40 degree slopes, where the 90 m DEM cells differ by tens of metres.
 MONACO_SMOOTH_SIGMA_M = 40.0
+ANDORRA_SMOOTH_SIGMA_M = 80.0
 # Grade limit applied after smoothing (fraction); DEM cliffs exceed real road grades.
 MONACO_MAX_GRADE = 0.14
+ANDORRA_MAX_GRADE = 0.14
 # Maximum spacing of edge shape points after densification (metres).
 MAX_POINT_SPACING_M = 20.0
 # Edge params (imported from OSM tags) that mark a structure whose DEM height is wrong.
@@ -337,13 +346,13 @@ def limit_grade(g: PointGraph, max_grade: float) -> None:
         g.z[v] = 0.5 * (up[v] + low[v])
 
 
-def repair_monaco(net: PlainNet) -> None:
-    """Repair DEM artefacts: interpolate tunnels/bridges, smooth, limit the grade."""
+def repair_dem(net: PlainNet, sigma_m: float, max_grade: float) -> None:
+    """Repair DEM artefacts: interpolate tunnels/bridges, smooth (sigma_m), limit the grade."""
     edge_pts = [densify(edge_points(net, e), MAX_POINT_SPACING_M) for e in net.edges]
     g = build_point_graph(net, edge_pts)
     interpolate_structures(g, net, edge_pts)
-    gaussian_smooth(g, MONACO_SMOOTH_SIGMA_M)
-    limit_grade(g, MONACO_MAX_GRADE)
+    gaussian_smooth(g, sigma_m)
+    limit_grade(g, max_grade)
     apply_graph_z(net, edge_pts, g)
 
 
@@ -378,92 +387,7 @@ def apply_terrain(net: PlainNet, terrain) -> None:
         set_edge_points(edge, [[x, y, terrain(x, y)] for x, y, _ in pts])
 
 
-# --------------------------------------------------------------------------- lane heights
-
-def parse_shape(shape: str) -> list[list[float]]:
-    """Parse a SUMO shape string into [[x, y, z], ...] (z = 0 when 2-D)."""
-    pts = []
-    for tok in shape.split():
-        c = [float(v) for v in tok.split(",")]
-        pts.append(c if len(c) == 3 else [c[0], c[1], 0.0])
-    return pts
-
-
-def format_shape(pts: list[list[float]]) -> str:
-    """Format [[x, y, z], ...] as a SUMO shape string with 2 decimals."""
-    return " ".join(f"{x:.2f},{y:.2f},{z:.2f}" for x, y, z in pts)
-
-
-def z_on_polyline(x: float, y: float, line: list[list[float]]) -> float:
-    """z of the point of `line` nearest to (x, y) in the horizontal plane."""
-    best_d2, best_z = math.inf, line[0][2]
-    for a, b in zip(line, line[1:]):
-        dx, dy = b[0] - a[0], b[1] - a[1]
-        den = dx * dx + dy * dy
-        t = 0.0 if den == 0.0 else min(1.0, max(0.0, ((x - a[0]) * dx + (y - a[1]) * dy) / den))
-        px, py = a[0] + t * dx, a[1] + t * dy
-        d2 = (x - px) ** 2 + (y - py) ** 2
-        if d2 < best_d2:
-            best_d2, best_z = d2, a[2] + t * (b[2] - a[2])
-    return best_z
-
-
-def internal_chains(root: ET.Element) -> list[tuple[str, list[str], str]]:
-    """(incoming lane, [internal lanes...], outgoing lane) for every connection."""
-    onward = {}
-    for c in root.iter("connection"):
-        if c.get("from").startswith(":"):
-            onward[f"{c.get('from')}_{c.get('fromLane')}"] = c
-    chains = []
-    for c in root.iter("connection"):
-        if c.get("from").startswith(":") or not c.get("via"):
-            continue
-        chain, cur = [c.get("via")], onward.get(c.get("via"))
-        while cur is not None and cur.get("via"):
-            chain.append(cur.get("via"))
-            cur = onward.get(cur.get("via"))
-        chains.append((f"{c.get('from')}_{c.get('fromLane')}", chain,
-                       f"{c.get('to')}_{c.get('toLane')}"))
-    return chains
-
-
-def relevel_chain(lanes: dict[str, ET.Element], z0: float, z1: float, chain: list[str]) -> None:
-    """Set z along a chain of internal lanes linearly (in length) from z0 to z1."""
-    shapes = [parse_shape(lanes[lid].get("shape")) for lid in chain]
-    total = sum(math.dist(a[:2], b[:2]) for pts in shapes for a, b in zip(pts, pts[1:]))
-    acc = 0.0
-    for lid, pts in zip(chain, shapes):
-        out = []
-        for k, p in enumerate(pts):
-            if k > 0:
-                acc += math.dist(pts[k - 1][:2], p[:2])
-            t = acc / total if total > 0 else 0.5
-            out.append([p[0], p[1], z0 + t * (z1 - z0)])
-        lanes[lid].set("shape", format_shape(out))
-
-
-def relevel_lanes(root: ET.Element, centrelines: dict[str, list[list[float]]]) -> None:
-    """Give every lane the heights of its edge's centreline, internal lanes in between.
-
-    netconvert shifts z along lanes when it offsets and cuts them at junctions;
-    here each normal-lane point takes the z of the nearest centreline point, and
-    each chain of internal lanes is interpolated from the incoming lane's end
-    height to the outgoing lane's start height.
-    """
-    lanes = {lane.get("id"): lane for lane in root.iter("lane")}
-    for edge in root.iter("edge"):
-        line = centrelines.get(edge.get("id"))
-        if edge.get("function") is not None or line is None:
-            continue
-        for lane in edge.iter("lane"):
-            pts = parse_shape(lane.get("shape"))
-            lane.set("shape", format_shape([[x, y, z_on_polyline(x, y, line)] for x, y, _ in pts]))
-    for src, chain, dst in internal_chains(root):
-        if src in lanes and dst in lanes and all(c in lanes for c in chain):
-            z0 = parse_shape(lanes[src].get("shape"))[-1][2]
-            z1 = parse_shape(lanes[dst].get("shape"))[0][2]
-            relevel_chain(lanes, z0, z1, chain)
-
+# --------------------------------------------------------------------------- output
 
 def centrelines_of(net: PlainNet) -> dict[str, list[list[float]]]:
     """Edge id -> 3-D centreline of the plain edges."""
@@ -487,10 +411,14 @@ def write_net(root: ET.Element, out_path: Path, note: str) -> None:
 
 @dataclass
 class Recipe:
-    """How one network is built: stage-1 netconvert args and the z edit."""
+    """How one network is built: stage-1 netconvert args and the z edit.
+
+    `stage1_args(work)` may first derive files into the build folder `work`
+    (Andorra's void-filled GeoTIFF) and returns the netconvert arguments.
+    """
     name: str
-    stage1_args: list[str]
-    edit_z: object
+    stage1_args: Callable[[Path], list[str]]
+    edit_z: Callable[[PlainNet], None]
     description: str
 
 
@@ -498,6 +426,11 @@ def typemaps() -> str:
     """OSM type maps: SUMO's defaults with urban speed limits."""
     t = sumo_home() / "data" / "typemap"
     return f"{t / 'osmNetconvert.typ.xml'},{t / 'osmNetconvertUrbanDe.typ.xml'}"
+
+
+DEM_OSM_ARGS = ["--osm.all-attributes", "--osm.extra-attributes", "tunnel,bridge,layer",
+                "--ramps.guess", "--junctions.join", "--roundabouts.guess",
+                "--tls.guess-signals", "--tls.discard-simple", "--tls.join"]
 
 
 COMMON_CAR_ARGS = ["--keep-edges.by-vclass", "passenger", "--remove-edges.isolated",
@@ -511,26 +444,42 @@ def recipes() -> dict[str, Recipe]:
     return {
         "monaco": Recipe(
             "monaco",
-            ["--osm-files", str(mon / "monaco.osm"),
-             "--heightmap.geotiff", str(mon / "N43E007_srtm3v21_voidfilled.tif"),
-             "--type-files", typemaps(), *COMMON_CAR_ARGS,
-             "--osm.all-attributes", "--osm.extra-attributes", "tunnel,bridge,layer",
-             "--ramps.guess", "--junctions.join", "--roundabouts.guess",
-             "--tls.guess-signals", "--tls.discard-simple", "--tls.join"],
-            repair_monaco,
+            lambda work: ["--osm-files", str(mon / "monaco.osm"),
+                          "--heightmap.geotiff", str(mon / "N43E007_srtm3v21_voidfilled.tif"),
+                          "--type-files", typemaps(), *COMMON_CAR_ARGS, *DEM_OSM_ARGS],
+            lambda net: repair_dem(net, MONACO_SMOOTH_SIGMA_M, MONACO_MAX_GRADE),
             "OSM Monaco with SRTM3 heights, tunnels/bridges interpolated, smoothed"),
         "berlin": Recipe(
             "berlin",
-            ["--sumo-net-file", str(ber / "osm.net.xml.gz"), *COMMON_CAR_ARGS],
+            lambda work: ["--sumo-net-file", str(ber / "osm.net.xml.gz"), *COMMON_CAR_ARGS],
             lambda net: apply_terrain(net, berlin_terrain),
             "OSM south-east Berlin from SUMO's examples, synthetic terrain"),
+        "andorra": Recipe(
+            "andorra", andorra_stage1_args,
+            lambda net: repair_dem(net, ANDORRA_SMOOTH_SIGMA_M, ANDORRA_MAX_GRADE),
+            "OSM Andorra (2013) with void-filled SRTM3 heights, tunnels/bridges "
+            "interpolated, smoothed"),
     }
+
+
+def andorra_stage1_args(work: Path) -> list[str]:
+    """Fill the SRTM tile's voids into `work`; return Andorra's netconvert arguments.
+
+    SUMO's default type map only (no urban limits: most of the network is
+    mountain road); OSM maxspeed tags override it.
+    """
+    src = NETWORKS_DIR / "andorra" / "source"
+    tif = work / "N42E001_voidfilled.tif"
+    void_filled_geotiff(src / "N42E001.hgt.zip", tif)
+    osm_types = sumo_home() / "data" / "typemap" / "osmNetconvert.typ.xml"
+    return ["--osm-files", str(src / "andorra.osm.gz"), "--heightmap.geotiff", str(tif),
+            "--type-files", str(osm_types), *COMMON_CAR_ARGS, *DEM_OSM_ARGS]
 
 
 def stage1(recipe: Recipe, work: Path) -> Path:
     """Run netconvert on the sources; return the plain-XML prefix."""
     prefix = work / "plain"
-    run_netconvert([*recipe.stage1_args, "--plain-output-prefix", str(prefix),
+    run_netconvert([*recipe.stage1_args(work), "--plain-output-prefix", str(prefix),
                     "-o", str(work / "stage1.net.xml")], work)
     return prefix
 
@@ -577,71 +526,6 @@ def build_and_install(recipe: Recipe) -> dict[str, dict[str, float]]:
                 f"(SUMO netconvert 1.28.0); see sumo-networks/README.md")
         write_net(ET.parse(after).getroot(), output_path(recipe.name), note)
         return {"before": grade_stats(before), "after": grade_stats(after)}
-
-
-# --------------------------------------------------------------------------- grade report
-
-def lane_allows_passenger(lane: ET.Element) -> bool:
-    """True when a net lane admits vclass passenger."""
-    allow, disallow = lane.get("allow"), lane.get("disallow")
-    if allow is not None:
-        return allow == "all" or "passenger" in allow.split()
-    return disallow is None or "passenger" not in disallow.split()
-
-
-def lane_segments(net_path: Path):
-    """Yield (horizontal length m, |grade| %) of every car-lane shape segment."""
-    opener = gzip.open if str(net_path).endswith(".gz") else open
-    with opener(net_path, "rb") as fh:
-        for _, elem in ET.iterparse(fh, events=("end",)):
-            if elem.tag != "edge":
-                continue
-            if elem.get("function") is None:
-                for lane in elem.iter("lane"):
-                    if lane_allows_passenger(lane):
-                        yield from shape_segments(lane.get("shape"))
-            elem.clear()
-
-
-def shape_segments(shape: str):
-    """Yield (horizontal length, |grade| %) of the segments of a SUMO shape string."""
-    pts = [[float(c) for c in tok.split(",")] for tok in shape.split()]
-    for a, b in zip(pts, pts[1:]):
-        dl = math.hypot(b[0] - a[0], b[1] - a[1])
-        if dl > 1e-6:
-            za = a[2] if len(a) > 2 else 0.0
-            zb = b[2] if len(b) > 2 else 0.0
-            yield dl, abs(zb - za) / dl * 100.0
-
-
-def weighted_percentile(pairs: list[tuple[float, float]], q: float) -> float:
-    """Length-weighted percentile q (0-100) of (weight, value) pairs."""
-    pairs = sorted(pairs, key=lambda p: p[1])
-    total = sum(w for w, _ in pairs)
-    acc = 0.0
-    for w, v in pairs:
-        acc += w
-        if acc >= q / 100.0 * total:
-            return v
-    return pairs[-1][1]
-
-
-def grade_stats(net_path: Path) -> dict[str, float]:
-    """Length-weighted |grade| (%) distribution of car lanes: p50, p95, p99, max."""
-    segs = list(lane_segments(net_path))
-    return {"lane_km": sum(w for w, _ in segs) / 1000.0,
-            "p50": weighted_percentile(segs, 50), "p95": weighted_percentile(segs, 95),
-            "p99": weighted_percentile(segs, 99), "max": max(g for _, g in segs)}
-
-
-def format_stats(name: str, stats: dict[str, dict[str, float]]) -> str:
-    """Markdown rows for a network's grade stats before/after."""
-    rows = []
-    for when in ("before", "after"):
-        s = stats[when]
-        rows.append(f"| {name} | {when} | {s['lane_km']:.1f} | {s['p50']:.1f} | "
-                    f"{s['p95']:.1f} | {s['p99']:.1f} | {s['max']:.1f} |")
-    return "\n".join(rows)
 
 
 def report(names: list[str]) -> str:
