@@ -5,10 +5,14 @@ Module use (this is what the Rust side calls through pyo3):
 
     import sumo_bridge
     out = sumo_bridge.generate("monaco", seed=1, missions=50, demand=1.0)
+    out = sumo_bridge.generate("andorra", seed=1, missions=3, demand=0.05,
+                               origin="1.5212,42.5069", via="1.7194,42.5402",
+                               destination="1.7318,42.5445")
 
 CLI:
 
     .venv/bin/python scripts/sumo_bridge.py --network monaco --missions 50 --seed 1 --out DIR
+        [--from LON,LAT[,RADIUS_M]] [--via 'LON,LAT[,R];LON,LAT[,R]...'] [--to LON,LAT[,R]]
 
 writes DIR/<mission_id>.csv (one cycle per mission) and DIR/index.csv.
 See sumo-networks/README.md for the demand model, the formats and the rules
@@ -28,6 +32,9 @@ from array import array
 from dataclasses import dataclass, field
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from sumo_places import PlacePlan, PlaceRouter, place_index, place_plan  # noqa: E402
+
 SUMO_VERSION = "1.28.0"
 
 # Missions: target travel time drawn uniformly from this range (s) ...
@@ -46,6 +53,9 @@ BACKGROUND_TRIP_S = (90.0, 600.0)
 MAX_DEMAND = 5.0
 # Automatic duration: last mission release + this many seconds, capped at MAX_DURATION_S.
 AUTO_TAIL_S = 3.0 * MISSION_TARGET_S[1]
+# Missions through given places: the tail is at least this many times the longest
+# mission's free-flow travel time.
+AUTO_TAIL_FREE_FLOW_FACTOR = 3.0
 MAX_DURATION_S = 6.0 * 3600.0
 # Edges shorter than this are not used as origin or destination (m).
 MIN_END_EDGE_M = 30.0
@@ -115,6 +125,7 @@ class RoadNet:
     lengths: dict[str, float]     # edge id -> length (m) of its first car lane
     lane_km: float                # total length of car lanes (km)
     car_lane: dict[str, int]      # edge id -> index of its rightmost car lane
+    core_edges: list[str]         # car edges of the largest strongly connected part (sorted)
 
 
 def lane_allows_car(sumo, lane_id: str) -> bool:
@@ -180,7 +191,7 @@ def road_net(sumo) -> RoadNet:
     core = largest_strong_component(list(first_lane), succ)
     ends = [e for e, (length, _) in first_lane.items() if length >= MIN_END_EDGE_M and e in core]
     return RoadNet(ends, {e: v[0] for e, v in first_lane.items()}, lane_km,
-                   {e: v[1] for e, v in first_lane.items()})
+                   {e: v[1] for e, v in first_lane.items()}, sorted(core))
 
 
 def reverse_of(edge: str) -> str:
@@ -238,16 +249,34 @@ def mission_route(sumo, net: RoadNet, rng: random.Random, target_s: float) -> li
     return route
 
 
+def mission_trip(i: int, edges: list[str], net: RoadNet, rng: random.Random) -> Trip:
+    """Mission i on `edges`: released at i * MISSION_HEADWAY_S, random end positions."""
+    first, last = net.lengths[edges[0]], net.lengths[edges[-1]]
+    return Trip(f"m{i:05d}", edges, i * MISSION_HEADWAY_S,
+                rng.uniform(0.1, 0.4) * first, rng.uniform(0.5, 0.9) * last)
+
+
 def mission_trips(sumo, net: RoadNet, rng: random.Random, count: int) -> list[Trip]:
-    """The long mission trips, released every MISSION_HEADWAY_S seconds."""
+    """The long mission trips (random chains), released every MISSION_HEADWAY_S seconds."""
     trips = []
     for i in range(count):
         target = rng.uniform(*MISSION_TARGET_S)
-        edges = mission_route(sumo, net, rng, target)
-        first, last = net.lengths[edges[0]], net.lengths[edges[-1]]
-        trips.append(Trip(f"m{i:05d}", edges, i * MISSION_HEADWAY_S,
-                          rng.uniform(0.1, 0.4) * first, rng.uniform(0.5, 0.9) * last))
+        trips.append(mission_trip(i, mission_route(sumo, net, rng, target), net, rng))
     return trips
+
+
+def place_trips(sumo, net: RoadNet, rng: random.Random, count: int,
+                plan: PlacePlan) -> tuple[list[Trip], float]:
+    """Mission trips through the plan's places; also the longest free-flow time (s)."""
+    index = place_index(sumo, {e: net.car_lane[e] for e in net.core_edges})
+    router = PlaceRouter(sumo, index, plan, net.end_edges, net.core_edges,
+                         lambda a, b: find_route(sumo, a, b))
+    trips, longest = [], 0.0
+    for i in range(count):
+        edges, free_flow_s = router.route(rng)
+        trips.append(mission_trip(i, edges, net, rng))
+        longest = max(longest, free_flow_s)
+    return trips, longest
 
 
 def background_trips(sumo, net: RoadNet, rng: random.Random, demand: float,
@@ -399,16 +428,21 @@ def import_libsumo():
 
 def generate(network: str, seed: int, missions: int, demand: float = 1.0,
              duration_s: float = 0.0, log_path: str | None = None,
-             repo_root: str | None = None) -> dict:
+             repo_root: str | None = None, origin=None, via=None,
+             destination=None) -> dict:
     """Simulate `network` and return up to `missions` completed long trips at 1 Hz.
 
+    `origin`, `via` and `destination` (optional) make every mission start,
+    pass and end at given places: `LON,LAT[,RADIUS_M]` strings (via:
+    `;`-separated) or (lon, lat[, radius_m]) tuples (via: a list of them).
     See the module doc and sumo-networks/README.md for the demand model and the
-    returned structure. Raises ValueError for unknown networks and impossible
-    requests.
+    returned structure. Raises ValueError for unknown networks, impossible
+    requests and places that are malformed or outside the network.
     """
     root = Path(repo_root) if repo_root else default_repo_root()
     name, net_file = resolve_network(network, root)
     validate_request(seed, missions, demand, duration_s)
+    plan = place_plan(origin, via, destination)
     sumo = import_libsumo()
     if log_path is None:
         log_path = os.path.join(tempfile.gettempdir(), f"sumo_bridge-{os.getpid()}.log")
@@ -419,9 +453,14 @@ def generate(network: str, seed: int, missions: int, demand: float = 1.0,
         if not net.end_edges:
             raise ValueError(f"network file {net_file} has no edge usable by passenger cars")
         count = missions + math.ceil(MISSION_SPARE_FRACTION * missions) + 1
-        trips = mission_trips(sumo, net, rng, count)
+        tail = AUTO_TAIL_S
+        if plan.given():
+            trips, longest_s = place_trips(sumo, net, rng, count, plan)
+            tail = max(tail, AUTO_TAIL_FREE_FLOW_FACTOR * longest_s)
+        else:
+            trips = mission_trips(sumo, net, rng, count)
         last_release = trips[-1].depart_s
-        limit = duration_s if duration_s > 0 else min(MAX_DURATION_S, last_release + AUTO_TAIL_S)
+        limit = duration_s if duration_s > 0 else min(MAX_DURATION_S, last_release + tail)
         background = background_trips(sumo, net, rng, demand, limit)
         for trip in sorted(trips + background, key=lambda t: (t.depart_s, t.vehicle_id)):
             is_mission = trip.vehicle_id.startswith("m")
@@ -514,10 +553,18 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--duration", type=float, default=0.0, help="simulated time limit in s (0 = automatic)")
     ap.add_argument("--out", required=True, type=Path, help="output folder")
     ap.add_argument("--log", default=None, help="SUMO log file (default: a temp file)")
+    ap.add_argument("--from", dest="origin", metavar="LON,LAT[,RADIUS_M]", default=None,
+                    help="missions start on the car edge nearest to this place (with a radius: "
+                         "a random one within it); default a random edge")
+    ap.add_argument("--via", metavar="LON,LAT[,R][;LON,LAT[,R]...]", default=None,
+                    help="missions pass the edges nearest to these places, in order")
+    ap.add_argument("--to", dest="destination", metavar="LON,LAT[,RADIUS_M]", default=None,
+                    help="missions end on the car edge nearest to this place")
     args = ap.parse_args(argv)
     try:
         result = generate(args.network, args.seed, args.missions, args.demand, args.duration,
-                          log_path=args.log)
+                          log_path=args.log, origin=args.origin, via=args.via,
+                          destination=args.destination)
     except ValueError as exc:
         print(f"sumo_bridge: error: {exc}", file=sys.stderr)
         return 2

@@ -19,21 +19,25 @@
 //! 3. `SUMO_HOME` is set to the installed `eclipse-sumo` package's `sumo.SUMO_HOME`,
 //!    `PROJ_LIB` and `PROJ_DATA` to its `data/proj`, then libsumo is imported.
 //! 4. `<root>/scripts/sumo_bridge.py` is loaded from its path and
-//!    `generate(network, seed, missions, demand, duration_s, log_path, repo_root)`
-//!    is called; the returned float arrays are copied through the buffer
-//!    protocol.
+//!    `generate(network, seed, missions, demand, duration_s, log_path, repo_root,
+//!    origin=, via=, destination=)` is called (places as `(lon, lat, radius_m)`
+//!    tuples, see [`Place`]); the returned float arrays are copied through the
+//!    buffer protocol.
 //!
 //! Errors from the bridge (a `ValueError` for an unknown network or an
 //! impossible request) keep the Python message.
 
 use std::path::{Path, PathBuf};
 
-use pyo3::buffer::PyBuffer;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTraceback};
 
+mod convert;
+mod places;
+
 pub use crate::cycle::generated::{Generated, GeneratedMission};
+pub use places::{parse_places, Place, PlaceError, MAX_RADIUS_M};
 
 /// Environment variable naming the repository root (holds `scripts/sumo_bridge.py`).
 pub const ROOT_ENV: &str = "H2HEV_ROOT";
@@ -126,6 +130,12 @@ pub struct Request {
     pub duration_s: f64,
     /// SUMO log file; `h2hev-sumo-<pid>.log` in the temporary folder when `None`.
     pub log_path: Option<PathBuf>,
+    /// Missions start at this place (`None`: a random car edge).
+    pub origin: Option<Place>,
+    /// Missions pass these places, in order.
+    pub via: Vec<Place>,
+    /// Missions end at this place (`None`: a random car edge).
+    pub destination: Option<Place>,
 }
 
 impl Request {
@@ -138,6 +148,9 @@ impl Request {
             demand: 1.0,
             duration_s: 0.0,
             log_path: None,
+            origin: None,
+            via: Vec::new(),
+            destination: None,
         }
     }
 }
@@ -442,110 +455,33 @@ fn run_bridge(
         .map_err(wrap)?;
     let log = log_path.to_string_lossy().into_owned();
     let root = repo_root.to_string_lossy().into_owned();
-    let result = bridge
-        .getattr("generate")
-        .and_then(|f| {
-            f.call1((
-                r.network.as_str(),
-                r.seed,
-                r.missions,
-                r.demand,
-                r.duration_s,
-                log,
-                root,
-            ))
+    let result = place_kwargs(py, r)
+        .and_then(|kwargs| {
+            bridge.getattr("generate")?.call(
+                (
+                    r.network.as_str(),
+                    r.seed,
+                    r.missions,
+                    r.demand,
+                    r.duration_s,
+                    log,
+                    root,
+                ),
+                Some(&kwargs),
+            )
         })
         .map_err(wrap)?;
-    convert(py, &result, sumo_version)
+    convert::convert(py, &result, sumo_version)
 }
 
-fn bad(what: impl Into<String>) -> SumoError {
-    SumoError::BadResult { what: what.into() }
-}
-
-fn item<'py>(d: &Bound<'py, PyDict>, key: &str) -> Result<Bound<'py, PyAny>, SumoError> {
-    d.get_item(key)
-        .ok()
-        .flatten()
-        .ok_or_else(|| bad(format!("no `{key}`")))
-}
-
-fn extract<'py, T>(d: &Bound<'py, PyDict>, key: &str) -> Result<T, SumoError>
-where
-    T: pyo3::conversion::FromPyObjectOwned<'py>,
-{
-    item(d, key)?
-        .extract::<T>()
-        .map_err(|_| bad(format!("`{key}` has the wrong type")))
-}
-
-/// Copies a float array (anything with the buffer protocol and format `d`).
-fn floats(py: Python<'_>, d: &Bound<'_, PyDict>, key: &str) -> Result<Vec<f64>, SumoError> {
-    let obj = item(d, key)?;
-    PyBuffer::<f64>::get(&obj)
-        .and_then(|b| b.to_vec(py))
-        .map_err(|e| {
-            bad(format!(
-                "`{key}` is not a float64 buffer: {}",
-                describe(py, &e)
-            ))
-        })
-}
-
-fn convert(
-    py: Python<'_>,
-    result: &Bound<'_, PyAny>,
-    sumo_version: String,
-) -> Result<Generated, SumoError> {
-    let d = result.cast::<PyDict>().map_err(|_| bad("not a dict"))?;
-    let list = item(d, "missions")?;
-    let list = list
-        .cast::<PyList>()
-        .map_err(|_| bad("`missions` is not a list"))?;
-    let mut missions = Vec::with_capacity(list.len());
-    for m in list.iter() {
-        let m = m
-            .cast::<PyDict>()
-            .map_err(|_| bad("a mission is not a dict"))?;
-        let mission = GeneratedMission {
-            vehicle_id: extract(m, "vehicle_id")?,
-            route: extract(m, "route")?,
-            depart_s: extract(m, "depart_s")?,
-            time_s: floats(py, m, "time_s")?,
-            speed_mps: floats(py, m, "speed_mps")?,
-            x_m: floats(py, m, "x_m")?,
-            y_m: floats(py, m, "y_m")?,
-            altitude_m: floats(py, m, "altitude_m")?,
-            slope_deg: floats(py, m, "slope_deg")?,
-            distance_m: floats(py, m, "distance_m")?,
-        };
-        let n = mission.time_s.len();
-        let lengths = [
-            mission.speed_mps.len(),
-            mission.x_m.len(),
-            mission.y_m.len(),
-            mission.altitude_m.len(),
-            mission.slope_deg.len(),
-            mission.distance_m.len(),
-        ];
-        if n == 0 || lengths.iter().any(|&l| l != n) {
-            return Err(bad(format!(
-                "mission {} has columns of different or zero length",
-                mission.vehicle_id
-            )));
-        }
-        missions.push(mission);
-    }
-    Ok(Generated {
-        network: extract(d, "network")?,
-        seed: extract(d, "seed")?,
-        sumo_version,
-        dropped_teleported: extract(d, "dropped_teleported")?,
-        dropped_unfinished: extract(d, "dropped_unfinished")?,
-        dropped_hard_braking: extract(d, "dropped_hard_braking")?,
-        simulated_s: extract(d, "simulated_s")?,
-        missions,
-    })
+/// `origin`, `via`, `destination` keyword arguments: `(lon, lat, radius_m)` tuples.
+fn place_kwargs<'py>(py: Python<'py>, r: &Request) -> PyResult<Bound<'py, PyDict>> {
+    let tuple = |p: &Place| (p.lon, p.lat, p.radius_m);
+    let kwargs = PyDict::new(py);
+    kwargs.set_item("origin", r.origin.as_ref().map(tuple))?;
+    kwargs.set_item("via", r.via.iter().map(tuple).collect::<Vec<_>>())?;
+    kwargs.set_item("destination", r.destination.as_ref().map(tuple))?;
+    Ok(kwargs)
 }
 
 #[cfg(test)]

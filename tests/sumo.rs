@@ -1,8 +1,10 @@
 //! `h2hev cycles generate` and `h2hev::sumo` with the real SUMO (feature `sumo`).
 //!
 //! Needs the Python environment of `scripts/setup.sh` (`.venv` in the
-//! repository). Every run is a short Monaco simulation (3 missions, at most
-//! 4500 s simulated); the run with seed 1 is shared by the tests that only read it.
+//! repository). Most runs are short Monaco simulations (3 missions, at most
+//! 4500 s simulated); the run with seed 1 is shared by the tests that only read
+//! it. One run crosses the Port d'Envalira on Andorra (2 missions of about
+//! 35 min, little background traffic).
 
 #![cfg(feature = "sumo")]
 
@@ -282,4 +284,85 @@ fn impossible_demand_is_refused_with_the_limit() {
         .assert()
         .failure()
         .stderr(contains("demand 50").and(contains("gridlock")));
+}
+
+/// Andorra: Andorra la Vella -> Port d'Envalira (2408 m) -> Pas de la Casa.
+const ANDORRA_VALLEY: &str = "1.5212,42.5069";
+const ENVALIRA: &str = "1.7194,42.5402";
+const PAS_DE_LA_CASA: &str = "1.7318,42.5445";
+
+#[test]
+fn andorra_missions_via_the_port_d_envalira_climb_over_1000_m() {
+    let out = out_dir("andorra-via");
+    h2hev()
+        .args(["cycles", "generate", "--network", "andorra"])
+        .args(["--missions", "2", "--seed", "1", "--demand", "0.02"])
+        .args([
+            "--from",
+            ANDORRA_VALLEY,
+            "--via",
+            ENVALIRA,
+            "--to",
+            PAS_DE_LA_CASA,
+        ])
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .success()
+        .stdout(contains("2 missions written"));
+    let paths = cycle_paths(&out);
+    assert_eq!(paths.len(), 2);
+    let mut best_climb_m = 0.0_f64;
+    for p in &paths {
+        let c = Cycle::read_csv(p).unwrap();
+        let z = c
+            .altitude_m
+            .as_ref()
+            .unwrap_or_else(|| panic!("{} has no altitude", p.display()));
+        let top = z.iter().copied().fold(f64::MIN, f64::max);
+        assert!(
+            (2350.0..=2450.0).contains(&top),
+            "{}: highest point {top:.0} m, the pass is at 2408 m",
+            p.display()
+        );
+        best_climb_m = best_climb_m.max(top - z[0]);
+        assert_eq!(c.metadata_value("network"), Some("andorra"));
+    }
+    assert!(best_climb_m >= 1000.0, "largest climb {best_climb_m:.0} m");
+}
+
+#[test]
+fn malformed_via_place_is_named_before_simulating() {
+    h2hev()
+        .args(["cycles", "generate", "--network", "andorra"])
+        .args([
+            "--missions",
+            "1",
+            "--seed",
+            "1",
+            "--via",
+            "1.7194,42.5402;1.73",
+        ])
+        .arg("--out")
+        .arg(out_dir("via-malformed"))
+        .assert()
+        .failure()
+        .stderr(
+            contains("--via")
+                .and(contains("\"1.7194,42.5402;1.73\"").not())
+                .and(contains("place \"1.73\""))
+                .and(contains("expected LON,LAT")),
+        );
+}
+
+#[test]
+fn place_outside_the_network_is_refused_with_its_value() {
+    h2hev()
+        .args(["cycles", "generate", "--network", "monaco"])
+        .args(["--missions", "1", "--seed", "1", "--from", "2.35,48.85"])
+        .arg("--out")
+        .arg(out_dir("from-paris"))
+        .assert()
+        .failure()
+        .stderr(contains("from '2.35,48.85' is outside the network").and(contains("longitude")));
 }

@@ -29,11 +29,21 @@ fn generate(_args: GenerateArgs) -> Result<ExitCode> {
 #[cfg(feature = "sumo")]
 fn generate(a: GenerateArgs) -> Result<ExitCode> {
     use anyhow::Context;
-    use h2hev::sumo::{Request, SumoEnv};
+    use h2hev::sumo::{parse_places, Place, Request, SumoEnv};
     use std::time::Instant;
 
     let started = Instant::now();
+    let place = |flag: &str, text: Option<&String>| -> Result<Option<Place>> {
+        text.map(|t| t.parse::<Place>().with_context(|| format!("--{flag}")))
+            .transpose()
+    };
     let request = Request {
+        origin: place("from", a.from.as_ref())?,
+        via: match &a.via {
+            Some(text) => parse_places(text).context("--via")?,
+            None => Vec::new(),
+        },
+        destination: place("to", a.to.as_ref())?,
         network: a.network,
         seed: a.seed,
         missions: a.missions,

@@ -4,6 +4,7 @@ Run: .venv/bin/python -m unittest discover -s tests/python -v
 """
 
 import math
+import struct
 import sys
 import tempfile
 import unittest
@@ -13,7 +14,8 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO / "scripts"))
 
-import build_networks  # noqa: E402
+import net_grades  # noqa: E402
+import srtm  # noqa: E402
 import sumo_bridge  # noqa: E402
 
 SEED = 7
@@ -160,12 +162,46 @@ class Formatting(unittest.TestCase):
 
 
 class NetworkGrades(unittest.TestCase):
-    """The committed Monaco network meets the grade target."""
+    """The committed DEM networks meet the grade target."""
 
     def test_monaco_car_lane_p99_grade_at_most_15_percent(self):
-        stats = build_networks.grade_stats(REPO / "sumo-networks" / "monaco" / "monaco.net.xml.gz")
+        stats = net_grades.grade_stats(REPO / "sumo-networks" / "monaco" / "monaco.net.xml.gz")
         self.assertLessEqual(stats["p99"], 15.0, stats)
         self.assertGreater(stats["lane_km"], 50.0, stats)
+
+    def test_andorra_car_lane_p99_grade_at_most_15_percent(self):
+        stats = net_grades.grade_stats(REPO / "sumo-networks" / "andorra" / "andorra.net.xml.gz")
+        self.assertLessEqual(stats["p99"], 15.0, stats)
+        self.assertGreater(stats["lane_km"], 800.0, stats)
+
+
+class VoidFill(unittest.TestCase):
+    """scripts/srtm.py on a synthetic tile."""
+
+    def test_voids_fill_from_the_rim_inwards_and_known_samples_stay(self):
+        heights = array("h", [100] * (srtm.SAMPLES * srtm.SAMPLES))
+        centre = 600 * srtm.SAMPLES + 600
+        heights[centre - 1] = 400
+        for i in (centre, centre + 1):
+            heights[i] = srtm.VOID
+        tile = srtm.Tile(42, 1, heights)
+        self.assertEqual(tile.voids(), 2)
+        self.assertEqual(srtm.fill_voids(tile), 1)
+        self.assertEqual(tile.voids(), 0)
+        # centre: 7 known neighbours (6 x 100 m, 400 m); centre + 1: 7 x 100 m.
+        self.assertEqual(tile.heights[centre], round((6 * 100 + 400) / 7))
+        self.assertEqual(tile.heights[centre + 1], 100)
+        self.assertEqual(tile.heights[centre - 1], 400)
+
+    def test_geotiff_holds_the_samples_row_by_row(self):
+        heights = array("h", (i % 5000 - 600 for i in range(srtm.SAMPLES * srtm.SAMPLES)))
+        with tempfile.TemporaryDirectory() as tmp:
+            path = Path(tmp) / "t.tif"
+            srtm.write_geotiff(srtm.Tile(42, 1, heights), path)
+            raw = path.read_bytes()
+        self.assertEqual(raw[:4], b"II*\0")
+        for i in (0, 1, srtm.SAMPLES, len(heights) - 1):
+            self.assertEqual(struct.unpack_from("<h", raw, 8 + 2 * i)[0], heights[i])
 
 
 if __name__ == "__main__":
