@@ -341,6 +341,21 @@ pub struct PaperArgs {
     /// generated index.csv (see cycles/PROVENANCE.md), then exit.
     #[arg(long, value_name = "INDEX")]
     pub select_urban: Option<PathBuf>,
+    /// Folder of urban missions whose KPI distribution is reported next to
+    /// the picked urban cycle ("none" to skip).
+    #[arg(long, default_value = "cycles/monaco_urban")]
+    pub urban_set: PathBuf,
+    /// Folder of Andorra pass missions whose KPI distribution is reported
+    /// ("none" to skip).
+    #[arg(long, default_value = "cycles/andorra_pass")]
+    pub pass_set: PathBuf,
+    /// An earlier report folder (its table5.csv and equal_nox_wltc.csv) for a
+    /// before → after table.
+    #[arg(long)]
+    pub before: Option<PathBuf>,
+    /// Skip the second run under the other convention.
+    #[arg(long)]
+    pub no_other_convention: bool,
     /// Model options.
     #[command(flatten)]
     pub model: ModelArgs,

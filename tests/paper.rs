@@ -14,6 +14,7 @@ fn paper_writes_the_report_with_table5_rows_and_plots() {
         .arg("paper")
         .arg("--out")
         .arg(&out)
+        .args(["--before", "results/paper-landed"])
         .args(COARSE_GRID)
         .args(FEW_POINTS)
         .assert()
@@ -68,6 +69,25 @@ fn paper_writes_the_report_with_table5_rows_and_plots() {
         serde_json::from_str(&std::fs::read_to_string(out.join("manifest.json")).unwrap()).unwrap();
     assert_eq!(manifest["settings"]["sweep"]["min_points"], 5);
     assert_eq!(manifest["cycles"].as_array().unwrap().len(), 5);
+    assert_eq!(manifest["convention"], "paper");
+    // Both conventions side by side, the set distributions, before → after.
+    let conv = std::fs::read_to_string(out.join("conventions.csv")).unwrap();
+    assert_eq!(conv.lines().count(), 1 + 4 + 3, "{conv}");
+    let dist = std::fs::read_to_string(out.join("distributions.csv")).unwrap();
+    assert!(dist.contains("urban missions (Monaco),mixed,29,"), "{dist}");
+    let ba = std::fs::read_to_string(out.join("before_after.csv")).unwrap();
+    assert!(ba.contains("9.9 → "), "the landed urban ΔH2_add 9.9 % is missing: {ba}");
+    assert!(readme.contains("values lie within ±30 %"), "no acceptance check");
+}
+
+#[test]
+fn paper_names_a_missing_mission_set() {
+    h2hev()
+        .args(["paper", "--urban-set", "no/such/set", "--out"])
+        .arg(tempfile::tempdir().unwrap().path())
+        .assert()
+        .code(2)
+        .stderr(contains("no/such/set"));
 }
 
 #[test]
@@ -80,7 +100,7 @@ fn select_urban_prints_the_committed_mission_for_the_fixture_index() {
         ])
         .assert()
         .success()
-        .stdout("monaco-s1-m00038\n");
+        .stdout("monaco-s1-m00042\n");
 }
 
 #[test]

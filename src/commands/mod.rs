@@ -41,11 +41,15 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
 /// The parameter set of `--vehicle` (or the defaults) under `--convention`
 /// (or `default` when the option is absent).
 pub fn load_params(model: &ModelArgs, default: Convention) -> Result<VehicleParams> {
-    let params = match &model.vehicle {
+    Ok(model.convention.unwrap_or(default).apply(&raw_params(model)?))
+}
+
+/// The parameter set of `--vehicle` (or the defaults) as given.
+pub fn raw_params(model: &ModelArgs) -> Result<VehicleParams> {
+    Ok(match &model.vehicle {
         Some(p) => VehicleParams::load(p)?,
         None => VehicleParams::default(),
-    };
-    Ok(model.convention.unwrap_or(default).apply(&params))
+    })
 }
 
 /// Reads a cycle file and builds its mission.

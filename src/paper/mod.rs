@@ -14,15 +14,21 @@ use crate::report::plots::PlotError;
 use crate::simulate::SimulateError;
 use crate::study::StudyError;
 
+mod before;
+mod readme;
 mod reference;
 mod report;
 mod run;
+mod sets;
 mod tables;
 mod urban;
 
+pub use before::*;
+pub use readme::*;
 pub use reference::*;
 pub use report::*;
 pub use run::*;
+pub use sets::*;
 pub use tables::*;
 pub use urban::*;
 
@@ -67,10 +73,6 @@ pub enum PaperError {
         path: String,
     },
 }
-
-// ---------------------------------------------------------------------------
-// The urban selection rule
-// ---------------------------------------------------------------------------
 
 #[cfg(test)]
 mod tests;

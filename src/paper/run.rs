@@ -10,7 +10,7 @@ use crate::pareto::pareto_points;
 use crate::simulate::simulate_base;
 
 use crate::study::fnv1a64_hex;
-use crate::vehicle::{Arch, VehicleParams};
+use crate::vehicle::{Arch, Convention, VehicleParams};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::time::Instant;
@@ -98,9 +98,28 @@ pub struct PaperResults {
     pub runs: Vec<CycleRun>,
     /// The numerical settings.
     pub settings: Settings,
-    /// The vehicle parameters.
+    /// The vehicle parameters (with the convention applied).
     pub params: VehicleParams,
+    /// The modelling convention.
+    pub convention: Convention,
     /// Total wall time, s.
+    pub wall_s: f64,
+}
+
+/// Everything a report shows: the study under the paper's convention, the
+/// same under the fair one, the mission-set distributions and an earlier
+/// report's numbers.
+#[derive(Clone, Debug)]
+pub struct PaperStudy {
+    /// The main results.
+    pub main: PaperResults,
+    /// The same cycles under the other convention.
+    pub fair: Option<PaperResults>,
+    /// Distributions over mission sets.
+    pub sets: Vec<SetRun>,
+    /// An earlier report's numbers.
+    pub before: Option<Before>,
+    /// Wall time of everything, s.
     pub wall_s: f64,
 }
 
@@ -156,9 +175,11 @@ pub fn run_cycle(
     })
 }
 
-/// Runs the study on the given cycles; `progress` is called after each cycle.
+/// Runs the study on the given cycles; `params` follow `convention`;
+/// `progress` is called after each cycle.
 pub fn run_paper(
     params: &VehicleParams,
+    convention: Convention,
     settings: &Settings,
     cycles: &[(PaperCycle, Cycle)],
     progress: &dyn Fn(&CycleRun),
@@ -174,6 +195,7 @@ pub fn run_paper(
         runs,
         settings: settings.clone(),
         params: params.clone(),
+        convention,
         wall_s: t0.elapsed().as_secs_f64(),
     })
 }

@@ -172,3 +172,45 @@ pub fn cycles_table(res: &PaperResults) -> Table {
 // ---------------------------------------------------------------------------
 // Writing the report
 // ---------------------------------------------------------------------------
+
+/// The mixed H2-HEV's Table 5 and the WLTC comparisons under the paper's
+/// convention (`main`) and the fair one (`fair`), side by side.
+pub fn convention_table(main: &PaperResults, fair: &PaperResults) -> Table {
+    let both = |f: &dyn Fn(&PaperResults) -> f64| [Cell::Pct(f(main), false), Cell::Pct(f(fair), false)];
+    let mut rows = Vec::new();
+    for which in PaperCycle::ALL.into_iter().filter(|w| *w != PaperCycle::Wltc) {
+        let k = |r: &PaperResults, g: fn(&crate::kpi::Kpis) -> f64| {
+            r.run(which)
+                .and_then(|c| c.arch(Arch::Mixed))
+                .map_or(f64::NAN, |m| g(&m.kpis))
+        };
+        let mut row = vec![text(format!("{}, mixed", which.label()))];
+        row.extend(both(&|r| k(r, |x| x.dh2_add)));
+        row.extend(both(&|r| k(r, |x| x.dh2)));
+        row.extend(both(&|r| k(r, |x| x.f_x)));
+        rows.push(row);
+    }
+    for (c, _) in PAPER_COMPARISONS {
+        let v = |r: &PaperResults| r.run(PaperCycle::Wltc).and_then(|w| compare(w, c)).unwrap_or(f64::NAN);
+        let mut row = vec![text(format!("WLTC, {} vs {} at equal NOx", c.a, c.b))];
+        row.extend(both(&v));
+        row.extend([text(""), text(""), text(""), text("")]);
+        rows.push(row);
+    }
+    Table {
+        caption: "The paper's convention (base vehicle without auxiliary load, inertia m·a) \
+                  against the fair one (the parameter set as given), in %; WLTC rows: \
+                  H2_a/H2_b − 1 in the first pair"
+            .into(),
+        columns: vec![
+            col("cycle", "cycle", false),
+            col("ΔH2_add paper conv.", "dh2_add_pct_paper_convention", true),
+            col("ΔH2_add fair", "dh2_add_pct_fair", true),
+            col("ΔH2 paper conv.", "dh2_pct_paper_convention", true),
+            col("ΔH2 fair", "dh2_pct_fair", true),
+            col("f_x paper conv.", "f_x_pct_paper_convention", true),
+            col("f_x fair", "f_x_pct_fair", true),
+        ],
+        rows,
+    }
+}

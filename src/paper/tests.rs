@@ -11,18 +11,19 @@ f-edge-steepest,monaco,1,1800,10000,310,7
 ";
 
 #[test]
-fn urban_rule_picks_the_steepest_mission_of_15_to_30_min() {
+fn urban_rule_picks_the_median_climb_of_15_to_30_min() {
     let e = parse_index("fixture", FIXTURE).unwrap();
     assert_eq!(e.len(), 6);
-    // a (80 m/km) is too short, d (45 m/km) too long; f has 31 m/km at exactly 30 min.
-    assert_eq!(select_urban(&e).unwrap().mission_id, "f-edge-steepest");
-    let without_f: Vec<IndexEntry> = e
+    // a is too short, d too long; of b (10), c (30), e (30), f (31 m/km) the
+    // lower median is c (c and e tie on 30 m/km: c sorts first).
+    assert_eq!(select_urban(&e).unwrap().mission_id, "c-steep");
+    let without_c: Vec<IndexEntry> = e
         .iter()
-        .filter(|x| x.mission_id != "f-edge-steepest")
+        .filter(|x| x.mission_id != "c-steep")
         .cloned()
         .collect();
-    // c and e both have 30 m/km: the smaller id wins.
-    assert_eq!(select_urban(&without_f).unwrap().mission_id, "c-steep");
+    // b (10), e (30), f (31): the median is e.
+    assert_eq!(select_urban(&without_c).unwrap().mission_id, "e-tie");
 }
 
 #[test]
@@ -46,9 +47,9 @@ fn urban_rule_picks_the_committed_mission_from_the_generated_index() {
     let e = parse_index("monaco_s1_m50_index.csv", MONACO_50).unwrap();
     assert_eq!(e.len(), 50);
     let pick = select_urban(&e).unwrap();
-    assert_eq!(pick.mission_id, "monaco-s1-m00038");
+    assert_eq!(pick.mission_id, "monaco-s1-m00042");
     assert!(
-        (pick.gain_per_km() - 29.93).abs() < 0.01,
+        (pick.gain_per_km() - 25.28).abs() < 0.01,
         "{}",
         pick.gain_per_km()
     );
@@ -60,7 +61,7 @@ fn committed_urban_cycle_is_the_documented_mission() {
     assert_eq!(c.name, "urban_monaco");
     assert_eq!(c.metadata_value("network"), Some("monaco"));
     assert_eq!(c.metadata_value("seed"), Some("1"));
-    assert_eq!(c.metadata_value("vehicle"), Some("m00038"));
+    assert_eq!(c.metadata_value("vehicle"), Some("m00042"));
     let d = c.duration_s();
     assert!(
         (URBAN_MIN_DURATION_S..=URBAN_MAX_DURATION_S).contains(&d),

@@ -16,10 +16,14 @@ pub const URBAN_MIN_DURATION_S: f64 = 900.0;
 pub const URBAN_MAX_DURATION_S: f64 = 1800.0;
 
 /// The selection rule of the urban mission, as documented in cycles/PROVENANCE.md.
+///
+/// The median, not the extreme: over the 200 Monaco missions ΔH2 correlates
+/// with the climb per km at r = −0.40, so picking the steepest mission selects
+/// against ΔH2; the median mission is the typical one of the admissible set.
 pub const URBAN_RULE: &str = "of the missions of `h2hev cycles generate --network monaco \
      --missions 50 --seed 1` that last 15 to 30 min (900 s <= duration_s <= 1800 s), the one \
-     with the largest elevation gain per km (elevation_gain_m / (distance_m / 1000) from \
-     index.csv); ties go to the smaller mission id";
+     with the median elevation gain per km (elevation_gain_m / (distance_m / 1000) from \
+     index.csv; the lower median for an even count; ties by mission id)";
 
 /// The command that generates the candidate missions of the rule.
 pub const URBAN_COMMAND: &str =
@@ -101,18 +105,21 @@ pub fn read_index(path: &Path) -> Result<Vec<IndexEntry>, PaperError> {
     parse_index(&path.display().to_string(), &text)
 }
 
-/// The urban mission of [`URBAN_RULE`]: among the missions of 15–30 min, the
-/// largest elevation gain per km; ties go to the smaller id. None when no
-/// mission has an admissible duration.
+/// The urban mission of [`URBAN_RULE`]: among the missions of 15–30 min,
+/// sorted by elevation gain per km (then id), the lower median. None when
+/// no mission has an admissible duration.
 pub fn select_urban(entries: &[IndexEntry]) -> Option<&IndexEntry> {
-    entries
+    let mut admissible: Vec<&IndexEntry> = entries
         .iter()
         .filter(|e| (URBAN_MIN_DURATION_S..=URBAN_MAX_DURATION_S).contains(&e.duration_s))
-        .min_by(|a, b| {
-            b.gain_per_km()
-                .total_cmp(&a.gain_per_km())
-                .then_with(|| a.mission_id.cmp(&b.mission_id))
-        })
+        .collect();
+    admissible.sort_by(|a, b| {
+        a.gain_per_km()
+            .total_cmp(&b.gain_per_km())
+            .then_with(|| a.mission_id.cmp(&b.mission_id))
+    });
+    let n = admissible.len();
+    (n > 0).then(|| admissible[(n - 1) / 2])
 }
 
 /// The committed urban cycle (`cycles/urban_monaco.csv`, embedded).
