@@ -30,13 +30,17 @@ pub enum Quantity {
     /// Highest torque of the 2 mg/s NOx contour over 105–450 rad/s, Nm.
     NoxContourMaxNm,
     /// Engine-out NOx at 352 rad/s and 153 Nm (the 142 km/h point), mg/s.
+    #[serde(rename = "nox_at_352_radps_153_nm_mgps")]
     NoxAt142KmhPointMgps,
     /// Engine-out NOx at 352 rad/s and 100 Nm, mg/s.
+    #[serde(rename = "nox_at_352_radps_100_nm_mgps")]
     NoxAt352Radps100NmMgps,
     /// Torque of the highest brake efficiency at 200 rad/s, Nm (where the
     /// "preferred maximum engine torque" of the paper sits).
+    #[serde(rename = "best_efficiency_torque_at_200_radps_nm")]
     BestEfficiencyTorqueAt200RadpsNm,
     /// The base vehicle's H2 on WLTC class 3b, kg/100 km.
+    #[serde(rename = "base_wltc_kg_per_100km")]
     BaseWltcKgPer100km,
 }
 
