@@ -96,7 +96,7 @@ fn peak_efficiency(e: &Engine) -> (f64, f64) {
     while w <= e.speed_max_radps {
         for t in torques(e, w) {
             if let Some(eta) = e.efficiency(w, t) {
-                if !(eta <= best.0) {
+                if best.0.is_nan() || eta > best.0 {
                     best = (eta, w);
                 }
             }

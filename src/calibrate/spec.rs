@@ -258,9 +258,8 @@ impl CalibrationSpec {
                 self.parameters.len() + 1
             ));
         }
-        if !(s.initial_step > 0.0 && s.initial_step <= 1.0)
-            || !(s.sensitivity_step > 0.0 && s.sensitivity_step <= 0.5)
-        {
+        let in_range = |v: f64, hi: f64| v > 0.0 && v <= hi;
+        if !in_range(s.initial_step, 1.0) || !in_range(s.sensitivity_step, 0.5) {
             return Err(
                 "search.initial_step must be in (0, 1] and search.sensitivity_step in (0, 0.5]"
                     .into(),

@@ -34,13 +34,18 @@ fn rows(path: &Path) -> Result<Vec<HashMap<String, String>>, PaperError> {
     rdr.records()
         .map(|r| {
             let r = r.map_err(|e| bad(e.to_string()))?;
-            Ok(h.iter().zip(r.iter()).map(|(k, v)| (k.to_string(), v.to_string())).collect())
+            Ok(h.iter()
+                .zip(r.iter())
+                .map(|(k, v)| (k.to_string(), v.to_string()))
+                .collect())
         })
         .collect()
 }
 
 fn num(row: &HashMap<String, String>, key: &str) -> f64 {
-    row.get(key).and_then(|v| v.parse().ok()).unwrap_or(f64::NAN)
+    row.get(key)
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(f64::NAN)
 }
 
 impl Before {
@@ -55,7 +60,11 @@ impl Before {
                 r.get("cycle").cloned().unwrap_or_default(),
                 r.get("arch").cloned().unwrap_or_default(),
             );
-            let v = [num(&r, "dh2_add_pct"), num(&r, "dh2_pct"), num(&r, "f_x_pct")];
+            let v = [
+                num(&r, "dh2_add_pct"),
+                num(&r, "dh2_pct"),
+                num(&r, "f_x_pct"),
+            ];
             b.table5.insert(key, v);
         }
         for r in rows(&dir.join("equal_nox_wltc.csv"))? {
@@ -103,7 +112,12 @@ pub fn before_after_table(res: &PaperResults, before: &Before) -> Table {
                 .then(|| run.which.paper_table5())
                 .flatten()
                 .map_or("–".to_string(), |t| {
-                    format!("{:.1} / {:.1} / {:.1}", t.dh2_add * 100.0, t.dh2 * 100.0, t.f_x * 100.0)
+                    format!(
+                        "{:.1} / {:.1} / {:.1}",
+                        t.dh2_add * 100.0,
+                        t.dh2 * 100.0,
+                        t.f_x * 100.0
+                    )
                 });
             rows.push(vec![
                 Cell::Text(format!("{}, {}", run.which.label(), arch.name())),

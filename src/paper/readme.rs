@@ -149,7 +149,10 @@ pub fn acceptance_checks(res: &PaperResults) -> Vec<String> {
             yes((mb + 16.8).abs() <= 3.0)
         ));
     }
-    if let Some(m) = res.run(PaperCycle::Highway).and_then(|h| h.arch(Arch::Mixed)) {
+    if let Some(m) = res
+        .run(PaperCycle::Highway)
+        .and_then(|h| h.arch(Arch::Mixed))
+    {
         out.push(format!(
             "Highway (mixed): S▲ unreachable: {}; f_x within ±10 pp of 71.6 %: {} ({:.1} %).",
             yes(!m.kpis.s_tri_reachable),

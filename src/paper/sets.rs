@@ -49,18 +49,26 @@ pub struct SetRun {
     pub failures: Vec<(String, String)>,
 }
 
-fn one(params: &VehicleParams, settings: &Settings, path: &Path) -> Result<Vec<(Arch, Kpis)>, String> {
+/// The KPIs of one mission per hybrid, or why it failed.
+type MissionKpis = Result<Vec<(Arch, Kpis)>, String>;
+
+fn one(params: &VehicleParams, settings: &Settings, path: &Path) -> MissionKpis {
     let cycle = Cycle::read_csv(path).map_err(|e| e.to_string())?;
     let mission = Mission::from_cycle(&cycle, &settings.grade()).map_err(|e| e.to_string())?;
-    let res = evaluate_mission(params, &mission, &Arch::HYBRIDS, settings).map_err(|e| e.to_string())?;
+    let res =
+        evaluate_mission(params, &mission, &Arch::HYBRIDS, settings).map_err(|e| e.to_string())?;
     Ok(res.archs.into_iter().map(|r| (r.arch, r.kpis)).collect())
 }
 
 /// Evaluates every mission of a set (in parallel); a failing mission is
 /// recorded and the others go on.
-pub fn run_set(params: &VehicleParams, settings: &Settings, set: &MissionSet) -> Result<SetRun, PaperError> {
+pub fn run_set(
+    params: &VehicleParams,
+    settings: &Settings,
+    set: &MissionSet,
+) -> Result<SetRun, PaperError> {
     let inputs = collect_inputs(std::slice::from_ref(&set.dir))?;
-    let results: Vec<(String, Result<Vec<(Arch, Kpis)>, String>)> = inputs
+    let results: Vec<(String, MissionKpis)> = inputs
         .par_iter()
         .map(|m| (m.id.clone(), one(params, settings, &m.path)))
         .collect();

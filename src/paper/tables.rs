@@ -176,9 +176,13 @@ pub fn cycles_table(res: &PaperResults) -> Table {
 /// The mixed H2-HEV's Table 5 and the WLTC comparisons under the paper's
 /// convention (`main`) and the fair one (`fair`), side by side.
 pub fn convention_table(main: &PaperResults, fair: &PaperResults) -> Table {
-    let both = |f: &dyn Fn(&PaperResults) -> f64| [Cell::Pct(f(main), false), Cell::Pct(f(fair), false)];
+    let both =
+        |f: &dyn Fn(&PaperResults) -> f64| [Cell::Pct(f(main), false), Cell::Pct(f(fair), false)];
     let mut rows = Vec::new();
-    for which in PaperCycle::ALL.into_iter().filter(|w| *w != PaperCycle::Wltc) {
+    for which in PaperCycle::ALL
+        .into_iter()
+        .filter(|w| *w != PaperCycle::Wltc)
+    {
         let k = |r: &PaperResults, g: fn(&crate::kpi::Kpis) -> f64| {
             r.run(which)
                 .and_then(|c| c.arch(Arch::Mixed))
@@ -191,7 +195,11 @@ pub fn convention_table(main: &PaperResults, fair: &PaperResults) -> Table {
         rows.push(row);
     }
     for (c, _) in PAPER_COMPARISONS {
-        let v = |r: &PaperResults| r.run(PaperCycle::Wltc).and_then(|w| compare(w, c)).unwrap_or(f64::NAN);
+        let v = |r: &PaperResults| {
+            r.run(PaperCycle::Wltc)
+                .and_then(|w| compare(w, c))
+                .unwrap_or(f64::NAN)
+        };
         let mut row = vec![text(format!("WLTC, {} vs {} at equal NOx", c.a, c.b))];
         row.extend(both(&v));
         row.extend([text(""), text(""), text(""), text("")]);
