@@ -7,7 +7,7 @@
 //! samples. With this choice Σ v̄_k·Δt is the trapezoidal distance of the
 //! cycle and Σ e_m·m·a_k·v̄_k·Δt is exactly the change of kinetic energy.
 
-use crate::cycle::{Cycle, CycleError, GradeOptions};
+use crate::cycle::{Cycle, CycleError, GradeOptions, GradeProfile};
 use crate::vehicle::Road;
 use serde::Serialize;
 
@@ -82,6 +82,9 @@ pub struct Features {
     pub grade_p95_pct: f64,
     /// Samples whose grade was clipped as implausible.
     pub grade_clipped: usize,
+    /// Steps between altitude samples whose slope was replaced as a recording
+    /// artefact (see `cycle::grade`).
+    pub altitude_despiked: usize,
     /// Relative positive acceleration RPA = Σ v̄·a⁺·Δt / distance, m/s².
     pub rpa_mps2: f64,
     /// Distance share at v̄ ≤ 60 km/h.
@@ -106,7 +109,7 @@ impl Mission {
                 grade: 0.5 * (profile.grade[k] + profile.grade[k + 1]),
             })
             .collect();
-        let features = Features::compute(&c, &stages, &profile.grade, profile.clipped);
+        let features = Features::compute(&c, &stages, &profile);
         Ok(Self {
             name: c.name.clone(),
             dt_s: 1.0,
@@ -146,8 +149,9 @@ impl Mission {
 }
 
 impl Features {
-    fn compute(c: &Cycle, stages: &[Stage], grade: &[f64], clipped: usize) -> Self {
+    fn compute(c: &Cycle, stages: &[Stage], profile: &GradeProfile) -> Self {
         let v = &c.speed_mps;
+        let grade = &profile.grade;
         let duration_s = c.duration_s();
         let distance_m: f64 = stages.iter().map(|s| s.speed_mps).sum();
         let km = (distance_m / 1000.0).max(1e-9);
@@ -156,7 +160,7 @@ impl Features {
             .filter(|s| s.speed_mps >= STANDSTILL_MPS)
             .count() as f64;
         let stops = count_stops(v);
-        let elevation_gain_m = elevation_gain(c, stages);
+        let elevation_gain_m = elevation_gain(profile.altitude_m.as_deref(), stages);
         let share = |lo: f64, hi: f64| {
             stages
                 .iter()
@@ -184,7 +188,8 @@ impl Features {
             grade_p5_pct: weighted_percentile(&weighted, 0.05),
             grade_p50_pct: weighted_percentile(&weighted, 0.50),
             grade_p95_pct: weighted_percentile(&weighted, 0.95),
-            grade_clipped: clipped,
+            grade_clipped: profile.clipped,
+            altitude_despiked: profile.despiked,
             rpa_mps2: stages
                 .iter()
                 .map(|s| s.speed_mps * s.accel_mps2.max(0.0))
@@ -205,10 +210,10 @@ pub fn count_stops(speed_mps: &[f64]) -> usize {
         .count()
 }
 
-/// Positive elevation gain: Σ max(0, z_k+1 − z_k) of the recorded altitude,
+/// Positive elevation gain: Σ max(0, z_k+1 − z_k) of the despiked altitude,
 /// or Σ max(0, Γ_k·v̄_k·Δt) when the cycle gives grade only.
-fn elevation_gain(c: &Cycle, stages: &[Stage]) -> f64 {
-    match &c.altitude_m {
+fn elevation_gain(altitude_m: Option<&[f64]>, stages: &[Stage]) -> f64 {
+    match altitude_m {
         Some(z) => z.windows(2).map(|w| (w[1] - w[0]).max(0.0)).sum(),
         None => stages
             .iter()

@@ -19,8 +19,31 @@
 //! window at standstill) the previous grade is kept (the next one at the start,
 //! zero if the cycle never moves). Finally |b_i| is clipped to
 //! `max_abs_grade`.
+//!
+//!
+//! **Recorded altitude** (a cycle with the metadata line
+//! `# altitude_source: recorded`, as GPS logs of real drives) first loses its
+//! artefacts: the slope of every step between samples that deviates by more
+//! than max(3σ, 15 %) from the median slope over ±400 m of road is replaced by
+//! that median, and the altitude is rebuilt from the slopes (a Hampel filter in
+//! the distance domain, see [`despike`]). Its fitted grade is then capped at
+//! ±[`RECORDED_MAX_GRADE`] (within `max_abs_grade`). Altitude that is not
+//! marked as recorded (synthetic roads, SUMO networks, whose steep short ramps
+//! are part of the road model) is fitted as it is.
+
+mod despike;
 
 use super::Cycle;
+
+/// Metadata key that names where a cycle's altitude comes from.
+pub const ALTITUDE_SOURCE_KEY: &str = "altitude_source";
+/// Value of [`ALTITUDE_SOURCE_KEY`] for altitude recorded on a real drive.
+pub const RECORDED_ALTITUDE: &str = "recorded";
+/// Cap on |grade| for recorded altitude: 25 %. Roads that cars use are at
+/// most about 20 % steep over more than a few tens of metres (Alpine pass roads
+/// reach 10–15 %); anything steeper after the despiking and the 30 m fit is a
+/// residue of the recording.
+pub const RECORDED_MAX_GRADE: f64 = 0.25;
 
 /// Options of [`Cycle::grade_profile`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -51,6 +74,12 @@ pub struct GradeProfile {
     pub clipped: usize,
     /// Cumulative trapezoid distance s_i in m, one per sample (s_0 = 0).
     pub distance_m: Vec<f64>,
+    /// The altitude the grade was fitted to (recorded altitude despiked,
+    /// other altitude as it is), m; `None` if the cycle has no altitude.
+    pub altitude_m: Option<Vec<f64>>,
+    /// Number of steps between altitude samples whose slope was replaced as a
+    /// recording artefact.
+    pub despiked: usize,
 }
 
 /// Cumulative trapezoid distance s_0 = 0, s_i = s_{i−1} + ½ (v_i + v_{i−1}) (t_i − t_{i−1}).
@@ -67,21 +96,41 @@ pub fn cumulative_distance_m(time_s: &[f64], speed_mps: &[f64]) -> Vec<f64> {
 }
 
 impl Cycle {
-    /// Grade per sample: from the altitude (local linear fit, see the module
-    /// documentation), else `grade_pct / 100`, else zeros; then clipped to
-    /// ±`max_abs_grade`.
+    /// Whether the altitude is marked as recorded on a real drive
+    /// (metadata `altitude_source: recorded`).
+    pub fn altitude_is_recorded(&self) -> bool {
+        self.metadata_value(ALTITUDE_SOURCE_KEY) == Some(RECORDED_ALTITUDE)
+    }
+
+    /// Grade per sample: from the altitude (despiked and capped if it is
+    /// recorded, then a local linear fit, see the module documentation), else
+    /// `grade_pct / 100`, else zeros; then clipped to ±`max_abs_grade`.
     pub fn grade_profile(&self, opts: &GradeOptions) -> GradeProfile {
         let distance_m = cumulative_distance_m(&self.time_s, &self.speed_mps);
-        let raw = match (&self.altitude_m, &self.grade_pct) {
-            (Some(z), _) => smoothed_slope(&distance_m, z, opts.window_m),
+        let recorded = self.altitude_is_recorded();
+        let altitude = self.altitude_m.as_ref().map(|z| match recorded {
+            true => despike::despike(&distance_m, z),
+            false => despike::Despiked {
+                altitude_m: z.clone(),
+                replaced: 0,
+            },
+        });
+        let raw = match (&altitude, &self.grade_pct) {
+            (Some(d), _) => smoothed_slope(&distance_m, &d.altitude_m, opts.window_m),
             (None, Some(g)) => g.iter().map(|p| p / 100.0).collect(),
             (None, None) => vec![0.0; self.len()],
         };
-        let (grade, clipped) = clip(raw, opts.max_abs_grade);
+        let cap = match recorded && altitude.is_some() {
+            true => opts.max_abs_grade.min(RECORDED_MAX_GRADE),
+            false => opts.max_abs_grade,
+        };
+        let (grade, clipped) = clip(raw, cap);
         GradeProfile {
             grade,
             clipped,
             distance_m,
+            despiked: altitude.as_ref().map_or(0, |d| d.replaced),
+            altitude_m: altitude.map(|d| d.altitude_m),
         }
     }
 }
@@ -199,6 +248,42 @@ mod tests {
         let p = g.grade_profile(&GradeOptions::default());
         assert_eq!(p.clipped, 1);
         assert!((p.grade[0] + 0.30).abs() < 1e-12 && (p.grade[1] - 0.05).abs() < 1e-12);
+    }
+
+    #[test]
+    fn only_recorded_altitude_is_despiked_and_capped() {
+        // 5 % road at 10 m/s with a +15 m plateau over 80 m.
+        let plateau = |s: f64| {
+            0.05 * s
+                + if (400.0..480.0).contains(&s) {
+                    15.0
+                } else {
+                    0.0
+                }
+        };
+        let plain = cycle_with_altitude(100, plateau);
+        let recorded = plain
+            .clone()
+            .with_metadata(ALTITUDE_SOURCE_KEY, RECORDED_ALTITUDE);
+        assert!(recorded.altitude_is_recorded() && !plain.altitude_is_recorded());
+        let opts = GradeOptions::default();
+        let max = |p: &GradeProfile| p.grade.iter().fold(0.0f64, |m, g| m.max(g.abs()));
+        let (a, b) = (plain.grade_profile(&opts), recorded.grade_profile(&opts));
+        assert_eq!((a.despiked, b.despiked), (0, 2));
+        assert!(max(&a) > 0.25, "{}", max(&a));
+        assert!(
+            b.grade.iter().all(|g| (g - 0.05).abs() < 1e-9),
+            "{:?}",
+            b.grade
+        );
+        let z = b.altitude_m.unwrap();
+        assert!((z[45] - 0.05 * 450.0).abs() < 1e-9, "{}", z[45]);
+        // A steady 28 % is clipped to 25 % only when recorded.
+        let steep = cycle_with_altitude(30, |s| 0.28 * s);
+        assert_eq!(steep.grade_profile(&opts).clipped, 0);
+        let steep = steep.with_metadata(ALTITUDE_SOURCE_KEY, RECORDED_ALTITUDE);
+        let p = steep.grade_profile(&opts);
+        assert_eq!((p.clipped, max(&p)), (30, RECORDED_MAX_GRADE));
     }
 
     #[test]
