@@ -76,8 +76,14 @@ fn paper_writes_the_report_with_table5_rows_and_plots() {
     let dist = std::fs::read_to_string(out.join("distributions.csv")).unwrap();
     assert!(dist.contains("urban missions (Monaco),mixed,29,"), "{dist}");
     let ba = std::fs::read_to_string(out.join("before_after.csv")).unwrap();
-    assert!(ba.contains("9.9 → "), "the landed urban ΔH2_add 9.9 % is missing: {ba}");
-    assert!(readme.contains("values lie within ±30 %"), "no acceptance check");
+    assert!(
+        ba.contains("9.9 → "),
+        "the landed urban ΔH2_add 9.9 % is missing: {ba}"
+    );
+    assert!(
+        readme.contains("values lie within ±30 %"),
+        "no acceptance check"
+    );
 }
 
 #[test]

@@ -83,7 +83,13 @@ pub fn run(a: PaperArgs) -> Result<ExitCode> {
             Convention::Fair => Convention::Paper,
         };
         eprintln!("paper: the same cycles under the {other} convention");
-        Some(run_paper(&other.apply(&raw), other, &settings, &cycles, &progress)?)
+        Some(run_paper(
+            &other.apply(&raw),
+            other,
+            &settings,
+            &cycles,
+            &progress,
+        )?)
     };
     let sets = sets
         .iter()
