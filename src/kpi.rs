@@ -11,7 +11,7 @@ use crate::pareto::{interpolate_at_nox, Front};
 use serde::{Deserialize, Serialize};
 
 /// KPIs of one front, all as fractions.
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
 pub struct Kpis {
     /// Base H2 H2₀, g.
     pub h2_0_g: f64,

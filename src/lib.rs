@@ -11,6 +11,7 @@ pub mod components;
 pub mod cycle;
 pub mod dp;
 pub mod evaluate;
+pub mod fsutil;
 pub mod kpi;
 pub mod maps;
 pub mod mission;

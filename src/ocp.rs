@@ -369,6 +369,13 @@ pub struct OperatingPoint {
     pub transitions: u64,
 }
 
+impl OperatingPoint {
+    /// (H2/H2₀, NOx/NOx₀): the point normalised by the base vehicle.
+    pub fn normalised(&self, h2_0_g: f64, nox_0_g: f64) -> (f64, f64) {
+        (self.h2_g / h2_0_g, self.nox_g / nox_0_g)
+    }
+}
+
 /// Errors of an H2-HEV solve.
 #[derive(Debug, thiserror::Error)]
 pub enum OcpError {

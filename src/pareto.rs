@@ -287,25 +287,177 @@ pub fn interpolate_at_nox(points: &[OperatingPoint], nox: f64) -> (f64, f64) {
     (a.h2_g + t * (b.h2_g - a.h2_g), nox)
 }
 
-impl Front {
-    /// The front as CSV: `weight,h2_g,nox_g,h2_norm,nox_norm,final_soc,pareto`,
-    /// normalised by the base values, by increasing weight.
-    pub fn to_csv(&self, h2_0_g: f64, nox_0_g: f64) -> String {
-        let on_front = pareto_points(&self.points);
-        let mut s = String::from("weight,h2_g,nox_g,h2_norm,nox_norm,final_soc,pareto\n");
-        for p in &self.points {
-            let pareto = on_front.iter().any(|q| std::ptr::eq(*q, p));
-            s.push_str(&format!(
-                "{:.6e},{:.6},{:.8},{:.6},{:.6},{:.6},{}\n",
-                p.weight,
-                p.h2_g,
-                p.nox_g,
-                p.h2_g / h2_0_g,
-                p.nox_g / nox_0_g,
-                p.final_soc,
-                u8::from(pareto)
-            ));
+/// The columns of a front CSV ([`FrontRow`]).
+pub const FRONT_HEADER: [&str; 7] = [
+    "weight",
+    "h2_g",
+    "nox_g",
+    "h2_norm",
+    "nox_norm",
+    "final_soc",
+    "pareto",
+];
+
+/// One row of a front CSV, `weight,h2_g,nox_g,h2_norm,nox_norm,final_soc,pareto`:
+/// a solved point, normalised by the base values, and whether it is on the
+/// front. Written as `%.6e` (weight), `%.6f` (`%.8f` for NOx) and `0`/`1`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FrontRow {
+    /// NOx weight λ_N, g H2 per g NOx.
+    #[serde(serialize_with = "scientific6")]
+    pub weight: f64,
+    /// H2, g.
+    #[serde(serialize_with = "fixed::<6, _>")]
+    pub h2_g: f64,
+    /// NOx, g.
+    #[serde(serialize_with = "fixed::<8, _>")]
+    pub nox_g: f64,
+    /// H2/H2₀.
+    #[serde(serialize_with = "fixed::<6, _>")]
+    pub h2_norm: f64,
+    /// NOx/NOx₀.
+    #[serde(serialize_with = "fixed::<6, _>")]
+    pub nox_norm: f64,
+    /// Final SoC.
+    #[serde(serialize_with = "fixed::<6, _>")]
+    pub final_soc: f64,
+    /// Whether the point is non-dominated (`1`; any other value reads as `0`).
+    #[serde(with = "zero_one")]
+    pub pareto: bool,
+}
+
+fn scientific6<S: serde::Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(&format!("{v:.6e}"))
+}
+
+fn fixed<const N: usize, S: serde::Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(&format!("{v:.N$}"))
+}
+
+/// A flag written `0`/`1`; only `1` reads as true.
+mod zero_one {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &bool, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_u8(u8::from(*v))
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<bool, D::Error> {
+        Ok(String::deserialize(d)? == "1")
+    }
+}
+
+impl FrontRow {
+    /// The row of `p`, normalised by the base values.
+    pub fn new(p: &OperatingPoint, h2_0_g: f64, nox_0_g: f64, pareto: bool) -> Self {
+        let (h2_norm, nox_norm) = p.normalised(h2_0_g, nox_0_g);
+        Self {
+            weight: p.weight,
+            h2_g: p.h2_g,
+            nox_g: p.nox_g,
+            h2_norm,
+            nox_norm,
+            final_soc: p.final_soc,
+            pareto,
         }
-        s
+    }
+}
+
+/// Reads the rows of a front CSV; the error says what is wrong (with the
+/// line), for the caller to name the file.
+pub fn parse_front_csv(text: &str) -> Result<Vec<FrontRow>, String> {
+    let mut rdr = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_reader(text.as_bytes());
+    rdr.deserialize()
+        .map(|r| r.map_err(|e| e.to_string()))
+        .collect()
+}
+
+impl Front {
+    /// The rows of the front CSV, by increasing weight.
+    pub fn rows(&self, h2_0_g: f64, nox_0_g: f64) -> Vec<FrontRow> {
+        let on_front = pareto_points(&self.points);
+        self.points
+            .iter()
+            .map(|p| {
+                let pareto = on_front.iter().any(|q| std::ptr::eq(*q, p));
+                FrontRow::new(p, h2_0_g, nox_0_g, pareto)
+            })
+            .collect()
+    }
+
+    /// The front as CSV ([`FrontRow`]s with a header), normalised by the
+    /// base values, by increasing weight.
+    pub fn to_csv(&self, h2_0_g: f64, nox_0_g: f64) -> String {
+        let mut w = csv::WriterBuilder::new()
+            .has_headers(false)
+            .from_writer(Vec::new());
+        w.write_record(FRONT_HEADER)
+            .expect("writing to memory cannot fail");
+        for r in self.rows(h2_0_g, nox_0_g) {
+            w.serialize(r).expect("serialising to memory cannot fail");
+        }
+        let bytes = w.into_inner().expect("writing to memory cannot fail");
+        String::from_utf8(bytes).expect("CSV of UTF-8 fields is UTF-8")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn point(weight: f64, h2_g: f64, nox_g: f64) -> OperatingPoint {
+        OperatingPoint {
+            weight,
+            h2_g,
+            nox_g,
+            final_soc: 0.6,
+            j0_g: h2_g,
+            forward_cost_g: h2_g,
+            choices: Vec::new(),
+            transitions: 0,
+        }
+    }
+
+    fn front() -> Front {
+        Front {
+            points: vec![
+                point(0.0, 100.0, 0.5),
+                point(1234.5, 101.0, 0.25),
+                point(5e4, 103.0, 0.3),
+            ],
+            star: 0,
+            square: 1,
+            triangle: None,
+            triangle_h2_g: 101.0,
+            triangle_nox_g: 0.25,
+            triangle_reachable: false,
+        }
+    }
+
+    #[test]
+    fn the_front_csv_has_its_fixed_layout_and_reads_back() {
+        let text = front().to_csv(200.0, 1.0);
+        let want = "weight,h2_g,nox_g,h2_norm,nox_norm,final_soc,pareto\n\
+                    0.000000e0,100.000000,0.50000000,0.500000,0.500000,0.600000,1\n\
+                    1.234500e3,101.000000,0.25000000,0.505000,0.250000,0.600000,1\n\
+                    5.000000e4,103.000000,0.30000000,0.515000,0.300000,0.600000,0\n";
+        assert_eq!(text, want);
+        let rows = parse_front_csv(&text).unwrap();
+        assert_eq!(rows.len(), 3);
+        assert!((rows[1].weight - 1234.5).abs() < 1e-9);
+        assert!(rows[1].pareto && !rows[2].pareto);
+        let e = parse_front_csv("weight,h2_g\nx,1\n").unwrap_err();
+        assert!(e.contains("line"), "{e}");
+    }
+
+    #[test]
+    fn the_header_constant_is_the_serialised_header() {
+        let mut w = csv::Writer::from_writer(Vec::new());
+        w.serialize(FrontRow::new(&point(1.0, 1.0, 1.0), 1.0, 1.0, true))
+            .unwrap();
+        let text = String::from_utf8(w.into_inner().unwrap()).unwrap();
+        assert_eq!(text.lines().next(), Some(FRONT_HEADER.join(",").as_str()));
     }
 }

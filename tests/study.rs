@@ -239,13 +239,13 @@ fn corrupt_cycle_goes_to_failures_and_the_others_complete() {
     );
     let rows = h2hev::study::read_rows(&out.join("missions.csv")).unwrap();
     assert_eq!(rows.len(), 9);
-    assert!(rows.iter().all(|r| r.mission_id != "broken"));
+    assert!(rows.iter().all(|r| r.key.mission_id != "broken"));
     // Network and seed come from the metadata; KPIs are fractions.
     let r = &rows[0];
-    assert_eq!((r.family.as_str(), r.seed.as_str()), ("flat", "7"));
+    assert_eq!((r.key.family.as_str(), r.key.seed.as_str()), ("flat", "7"));
     assert!(
         rows.iter()
-            .all(|r| r.f_x.is_finite() && r.f_x < 1.0 && r.dh2.abs() < 1.0),
+            .all(|r| r.kpis.f_x.is_finite() && r.kpis.f_x < 1.0 && r.kpis.dh2.abs() < 1.0),
         "KPIs are fractions"
     );
     let manifest: serde_json::Value =
@@ -297,7 +297,7 @@ fn shards_merged_by_table_equal_the_unsharded_study() {
     std::fs::create_dir_all(&bad).unwrap();
     let text = read(&s1.join("missions.csv"));
     let mut rows = h2hev::study::rows_from_csv("s1", &text).unwrap();
-    rows[0].dh2 += 0.01;
+    rows[0].kpis.dh2 += 0.01;
     std::fs::write(bad.join("missions.csv"), h2hev::study::rows_to_csv(&rows)).unwrap();
     h2hev()
         .arg("table")
@@ -334,7 +334,7 @@ fn inputs_from_an_index_and_shard_validation() {
     let ids: Vec<String> = h2hev::study::read_rows(&out.join("missions.csv"))
         .unwrap()
         .into_iter()
-        .map(|r| r.mission_id)
+        .map(|r| r.key.mission_id)
         .collect();
     assert_eq!(ids, ["m00", "m02"]);
     study(&[&set], &tmp.path().join("x"), &["--shard", "3/2"])
@@ -353,7 +353,7 @@ fn inputs_from_an_index_and_shard_validation() {
 #[test]
 fn table_on_known_rows_gives_independently_computed_numbers() {
     let tmp = tempfile::tempdir().unwrap();
-    let header = h2hev::study::ROW_HEADER.join(",");
+    let header = h2hev::study::row_header();
     // (mission, family, dh2_add, dh2, f_x, reachable)
     let data = [
         ("u1", "urban", 0.022, 0.617, 0.99, true),

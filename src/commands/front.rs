@@ -8,6 +8,7 @@ use h2hev::kpi::Kpis;
 use h2hev::mission::Mission;
 use h2hev::report::plots::{tradeoff_svg, FrontSeries};
 use h2hev::simulate::{simulate_base, Simulation};
+use h2hev::study::front_file_name;
 use h2hev::vehicle::Convention;
 use h2hev::vehicle::{Arch, VehicleParams};
 use serde::Serialize;
@@ -95,15 +96,18 @@ fn to_json<'a>(m: &'a Mission, r: &'a ArchResult, conv: Option<Convergence>) -> 
             .front
             .points
             .iter()
-            .map(|p| PointJson {
-                weight: p.weight,
-                h2_g: p.h2_g,
-                nox_g: p.nox_g,
-                h2_norm: p.h2_g / k.h2_0_g,
-                nox_norm: p.nox_g / k.nox_0_g,
-                final_soc: p.final_soc,
-                j0_g: p.j0_g,
-                forward_cost_g: p.forward_cost_g,
+            .map(|p| {
+                let (h2_norm, nox_norm) = p.normalised(k.h2_0_g, k.nox_0_g);
+                PointJson {
+                    weight: p.weight,
+                    h2_g: p.h2_g,
+                    nox_g: p.nox_g,
+                    h2_norm,
+                    nox_norm,
+                    final_soc: p.final_soc,
+                    j0_g: p.j0_g,
+                    forward_cost_g: p.forward_cost_g,
+                }
             })
             .collect(),
         candidates: r.candidates,
@@ -157,7 +161,7 @@ pub fn run(a: FrontArgs) -> Result<ExitCode> {
     if let Some(dir) = &a.out {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
         for (r, _) in &results {
-            let p = dir.join(format!("{}_{}.csv", mission.name, r.arch));
+            let p = dir.join(front_file_name(&mission.name, r.arch));
             std::fs::write(&p, r.front.to_csv(base.h2_g, base.nox_g))
                 .with_context(|| format!("writing {}", p.display()))?;
         }

@@ -9,7 +9,7 @@ use h2hev::report::plots::{
     engine_map_svg, engine_points, histogram_svg, scatter_svg, tradeoff_svg, FrontSeries, PointSet,
 };
 use h2hev::simulate::simulate_base;
-use h2hev::study::{read_rows, StudyRow};
+use h2hev::study::{front_file_name, read_rows, StudyDir, StudyRow};
 use h2hev::vehicle::Arch;
 use h2hev::vehicle::Convention;
 use std::path::{Path, PathBuf};
@@ -18,7 +18,7 @@ use std::process::ExitCode;
 pub fn run(c: PlotCommand) -> Result<ExitCode> {
     match c {
         PlotCommand::Front { dir, mission, out } => {
-            let rows = read_rows(&dir.join("missions.csv")).unwrap_or_default();
+            let rows = read_rows(&StudyDir(dir.clone()).missions()).unwrap_or_default();
             let out =
                 out.unwrap_or_else(|| dir.join("plots").join(format!("{mission}_tradeoff.svg")));
             plot_mission(&dir, &mission, &rows, &out)?;
@@ -92,22 +92,12 @@ pub fn run(c: PlotCommand) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// The folder holding the front files of a study folder (or the folder itself).
-fn fronts_dir(dir: &Path) -> PathBuf {
-    let f = dir.join("fronts");
-    if f.is_dir() {
-        f
-    } else {
-        dir.to_path_buf()
-    }
-}
-
 /// The fronts of one mission (every architecture with a front file).
 fn mission_series(dir: &Path, mission: &str, rows: &[StudyRow]) -> Result<Vec<FrontSeries>> {
-    let fd = fronts_dir(dir);
+    let fd = StudyDir(dir.to_path_buf()).fronts_or_self();
     let mut out = Vec::new();
     for arch in Arch::HYBRIDS {
-        let p = fd.join(format!("{mission}_{arch}.csv"));
+        let p = fd.join(front_file_name(mission, arch));
         if !p.exists() {
             continue;
         }
@@ -115,8 +105,13 @@ fn mission_series(dir: &Path, mission: &str, rows: &[StudyRow]) -> Result<Vec<Fr
             std::fs::read_to_string(&p).with_context(|| format!("reading {}", p.display()))?;
         let tri = rows
             .iter()
-            .find(|r| r.mission_id == mission && r.arch == arch && r.s_tri_reachable)
-            .map(|r| (r.nox_tri_g / r.nox_0_g, r.h2_tri_g / r.h2_0_g));
+            .find(|r| r.key.mission_id == mission && r.key.arch == arch && r.kpis.s_tri_reachable)
+            .map(|r| {
+                (
+                    r.kpis.nox_tri_g / r.kpis.nox_0_g,
+                    r.kpis.h2_tri_g / r.kpis.h2_0_g,
+                )
+            });
         out.push(FrontSeries::from_csv(
             arch,
             &p.display().to_string(),
@@ -148,7 +143,7 @@ fn by_arch<T>(rows: &[StudyRow], f: impl Fn(&StudyRow) -> T) -> Vec<(Arch, Vec<T
             (
                 a,
                 rows.iter()
-                    .filter(|r| r.arch == a)
+                    .filter(|r| r.key.arch == a)
                     .map(&f)
                     .collect::<Vec<T>>(),
             )
@@ -168,21 +163,21 @@ fn plot_study(dirs: &[PathBuf], out: &Path, fronts: bool) -> Result<()> {
     );
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let n = {
-        let mut m: Vec<&str> = rows.iter().map(|r| r.mission_id.as_str()).collect();
+        let mut m: Vec<&str> = rows.iter().map(|r| r.key.mission_id.as_str()).collect();
         m.dedup();
         m.len()
     };
     let bins = ((n as f64).sqrt().ceil() as usize).clamp(5, 40);
     let kpis: [Column; 4] = [
         ("dh2_add", "ΔH2_add = 1 − H2(S★)/H2(S▲) (%)", |r| {
-            r.dh2_add
+            r.kpis.dh2_add
         }),
-        ("dh2", "ΔH2 = 1 − H2(S▲)/H2₀ (%)", |r| r.dh2),
-        ("f_x", "f_x = 1 − NOx(S■)/NOx₀ (%)", |r| r.f_x),
+        ("dh2", "ΔH2 = 1 − H2(S▲)/H2₀ (%)", |r| r.kpis.dh2),
+        ("f_x", "f_x = 1 − NOx(S■)/NOx₀ (%)", |r| r.kpis.f_x),
         (
             "equal_nox_h2_saving",
             "H2 saving at NOx = NOx₀, 1 − H2(S⁻⁻)/H2₀ (%)",
-            |r| r.equal_nox_h2_saving,
+            |r| r.kpis.equal_nox_h2_saving,
         ),
     ];
     let mut written = Vec::new();
@@ -198,10 +193,14 @@ fn plot_study(dirs: &[PathBuf], out: &Path, fronts: bool) -> Result<()> {
         written.push(p);
     }
     let features: [Column; 3] = [
-        ("mean_speed", "mean speed (km/h)", |r| r.mean_speed_kmh),
-        ("stops_per_km", "stops per km (1/km)", |r| r.stops_per_km),
+        ("mean_speed", "mean speed (km/h)", |r| {
+            r.features.mean_speed_kmh
+        }),
+        ("stops_per_km", "stops per km (1/km)", |r| {
+            r.features.stops_per_km
+        }),
         ("elevation_gain", "elevation gain per km (m/km)", |r| {
-            r.elevation_gain_per_km
+            r.features.elevation_gain_per_km
         }),
     ];
     for (name, label, f) in features {
@@ -211,7 +210,7 @@ fn plot_study(dirs: &[PathBuf], out: &Path, fronts: bool) -> Result<()> {
             &format!("ΔH2 against {}", label.split(" (").next().unwrap_or(label)),
             label,
             "ΔH2 = 1 − H2(S▲)/H2₀ (%)",
-            &by_arch(&rows, |r| (f(r), r.dh2 * 100.0)),
+            &by_arch(&rows, |r| (f(r), r.kpis.dh2 * 100.0)),
         )?;
         written.push(p);
     }
@@ -223,15 +222,17 @@ fn plot_study(dirs: &[PathBuf], out: &Path, fronts: bool) -> Result<()> {
                 d.parent().map(Path::to_path_buf).unwrap_or_default()
             };
             let ids: Vec<String> = {
-                let mut v: Vec<String> = rows.iter().map(|r| r.mission_id.clone()).collect();
+                let mut v: Vec<String> = rows.iter().map(|r| r.key.mission_id.clone()).collect();
                 v.dedup();
                 v
             };
             for id in ids {
-                if Arch::HYBRIDS
-                    .iter()
-                    .any(|a| fronts_dir(&d).join(format!("{id}_{a}.csv")).exists())
-                {
+                if Arch::HYBRIDS.iter().any(|&a| {
+                    StudyDir(d.clone())
+                        .fronts_or_self()
+                        .join(front_file_name(&id, a))
+                        .exists()
+                }) {
                     let p = out.join("fronts").join(format!("{id}_tradeoff.svg"));
                     plot_mission(&d, &id, &rows, &p)?;
                     written.push(p);

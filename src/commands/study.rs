@@ -4,7 +4,7 @@ use super::front::parse_archs;
 use super::{load_params, settings_from};
 use crate::cli::StudyArgs;
 use anyhow::Result;
-use h2hev::study::{collect_inputs, run_study, Progress, StudyConfig};
+use h2hev::study::{collect_inputs, run_study, Progress, StudyConfig, StudyDir};
 use h2hev::vehicle::Convention;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
@@ -94,6 +94,7 @@ pub fn run(a: StudyArgs) -> Result<ExitCode> {
     let summary = run_study(&cfg, &inputs, &|p| reporter.event(p));
     reporter.finish();
     let summary = summary?;
+    let dir = StudyDir(a.out.clone());
     eprintln!(
         "study: shard {} has {} missions: {} evaluated now, {} from before, {} failed; {} rows in {}",
         a.shard,
@@ -102,7 +103,7 @@ pub fn run(a: StudyArgs) -> Result<ExitCode> {
         summary.skipped,
         summary.failures.len(),
         summary.rows,
-        a.out.join("missions.csv").display()
+        dir.missions().display()
     );
     if summary.failures.is_empty() {
         Ok(ExitCode::SUCCESS)
@@ -110,7 +111,7 @@ pub fn run(a: StudyArgs) -> Result<ExitCode> {
         eprintln!(
             "study: {} missions failed; see {}",
             summary.failures.len(),
-            a.out.join("failures.csv").display()
+            dir.failures().display()
         );
         Ok(ExitCode::from(1))
     }

@@ -3,53 +3,38 @@
 use crate::cli::{TableArgs, TableFormat, TableKind};
 use anyhow::{Context, Result};
 use h2hev::report::tables::{group_stats, kpi_table, merge_rows, stats_table, Format};
-use h2hev::study::{read_rows, rows_to_csv, StudyRow};
+use h2hev::study::{read_rows, rows_to_csv, Manifest, StudyDir, StudyRow};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-/// The `missions.csv` of a study folder, or the file itself.
-pub fn missions_file(p: &Path) -> PathBuf {
-    if p.is_dir() {
-        p.join("missions.csv")
-    } else {
-        p.to_path_buf()
-    }
-}
-
-/// The parts of a manifest that must agree between merged studies.
-fn study_identity(dir: &Path) -> Result<Option<serde_json::Value>> {
-    let m = dir.join("manifest.json");
+/// The manifest of a study folder, if it has one (a `missions.csv` given
+/// directly has none).
+fn manifest_of(dir: &Path) -> Result<Option<Manifest>> {
+    let m = StudyDir(dir.to_path_buf()).manifest();
     if !dir.is_dir() || !m.exists() {
         return Ok(None);
     }
-    let text = std::fs::read_to_string(&m).with_context(|| format!("reading {}", m.display()))?;
-    let v: serde_json::Value =
-        serde_json::from_str(&text).with_context(|| format!("parsing {}", m.display()))?;
-    Ok(Some(serde_json::json!({
-        "archs": v["archs"],
-        "settings": v["settings"],
-        "params": v["params"],
-    })))
+    Ok(Some(Manifest::read(&m)?))
 }
 
 /// Reads and merges the rows of study folders (shards); studies with
 /// different settings, parameters or architectures are not merged.
 pub fn merged_rows(dirs: &[PathBuf]) -> Result<Vec<StudyRow>> {
-    let mut first: Option<(PathBuf, serde_json::Value)> = None;
+    let mut first: Option<(PathBuf, Manifest)> = None;
     let mut sets = Vec::new();
     for d in dirs {
-        if let Some(id) = study_identity(d)? {
+        if let Some(m) = manifest_of(d)? {
             match &first {
-                Some((f, v)) if *v != id => anyhow::bail!(
+                Some((f, v)) if v.identity() != m.identity() => anyhow::bail!(
                     "{} and {} were run with different settings, vehicle parameters or architectures; they cannot be merged",
                     f.display(),
                     d.display()
                 ),
                 Some(_) => {}
-                None => first = Some((d.clone(), id)),
+                None => first = Some((d.clone(), m)),
             }
         }
-        let p = missions_file(d);
+        let p = StudyDir::missions_of(d);
         let rows = read_rows(&p).with_context(|| {
             format!(
                 "reading the results of {} (is it a study folder?)",
@@ -72,7 +57,7 @@ pub fn run(a: TableArgs) -> Result<ExitCode> {
         TableFormat::Csv => Format::Csv,
         TableFormat::Tex => Format::Tex,
     };
-    let mut missions: Vec<&str> = rows.iter().map(|r| r.mission_id.as_str()).collect();
+    let mut missions: Vec<&str> = rows.iter().map(|r| r.key.mission_id.as_str()).collect();
     missions.dedup();
     let show_kpis = a.table != TableKind::Stats;
     let show_stats =

@@ -12,7 +12,8 @@ use std::io::Read;
 use std::path::Path;
 
 use super::error::{CycleError, Location};
-use super::validate::{self, Columns, ProfileKind, SpeedUnit};
+use super::units::SpeedUnit;
+use super::validate::{self, Columns, ProfileKind};
 use super::Cycle;
 
 const TIME: &str = "time_s";

@@ -6,7 +6,7 @@
 
 use std::fmt;
 
-use super::validate::{SpeedUnit, MAX_ACCEL_MPS2};
+use super::units::{SpeedUnit, MAX_ACCEL_MPS2};
 
 /// Where a problem was found.
 #[derive(Debug, Clone, PartialEq, Eq)]

@@ -22,16 +22,13 @@
 use std::path::{Path, PathBuf};
 
 use super::error::CycleError;
+use super::index::{index_csv, IndexRow, INDEX_FILE};
+use super::pyfmt::fixed;
 use super::Cycle;
 use crate::mission::count_stops;
 
 /// Header of a generated cycle file.
 pub const CYCLE_HEADER: &str = "time_s,speed_mps,altitude_m,distance_m";
-/// Header of `index.csv`.
-pub const INDEX_HEADER: &str =
-    "mission_id,network,seed,duration_s,distance_m,elevation_gain_m,stops";
-/// Name of the index file in an output folder.
-pub const INDEX_FILE: &str = "index.csv";
 
 /// One completed mission: the 1 Hz trace of one vehicle from its departure to
 /// its arrival at standstill. All columns have one value per sample.
@@ -97,17 +94,6 @@ pub fn mission_id(network: &str, seed: u64, vehicle_id: &str) -> String {
     format!("{network}-s{seed}-{clean}")
 }
 
-/// `value` with `decimals` digits after the point, as Python's `f"{value:.Nf}"`
-/// writes it (correctly rounded, ties to even on the exact binary value; `-0.000`
-/// for small negatives; `nan`, `inf`).
-fn fixed(value: f64, decimals: usize) -> String {
-    if value.is_nan() {
-        "nan".to_string()
-    } else {
-        format!("{value:.decimals$}")
-    }
-}
-
 /// Positive elevation gain Σ max(0, z_{k+1} − z_k) in m, summed in sample order.
 pub fn elevation_gain_m(altitude_m: &[f64]) -> f64 {
     altitude_m
@@ -163,16 +149,17 @@ impl GeneratedMission {
         out
     }
 
-    /// This mission's row of `index.csv` (without a line break).
-    pub fn index_row(&self, network: &str, seed: u64) -> String {
-        format!(
-            "{},{network},{seed},{},{},{},{}",
-            mission_id(network, seed, &self.vehicle_id),
-            fixed(self.duration_s(), 0),
-            fixed(self.recorded_distance_m(), 3),
-            fixed(elevation_gain_m(&self.altitude_m), 3),
-            count_stops(&self.speed_mps)
-        )
+    /// This mission's row of `index.csv`.
+    pub fn index_row(&self, network: &str, seed: u64) -> IndexRow {
+        IndexRow {
+            mission_id: mission_id(network, seed, &self.vehicle_id),
+            network: Some(network.to_string()),
+            seed: Some(seed),
+            duration_s: Some(self.duration_s()),
+            distance_m: Some(self.recorded_distance_m()),
+            elevation_gain_m: Some(elevation_gain_m(&self.altitude_m)),
+            stops: Some(count_stops(&self.speed_mps)),
+        }
     }
 
     /// The mission as a validated [`Cycle`] (time from 0, speed, altitude) named
@@ -211,19 +198,12 @@ impl Generated {
 
     /// The text of `index.csv`: header and one row per mission, rows sorted.
     pub fn index_csv(&self) -> String {
-        let mut rows: Vec<String> = self
+        let rows: Vec<IndexRow> = self
             .missions
             .iter()
             .map(|m| m.index_row(&self.network, self.seed))
             .collect();
-        rows.sort();
-        let mut out = String::from(INDEX_HEADER);
-        out.push('\n');
-        for row in rows {
-            out.push_str(&row);
-            out.push('\n');
-        }
-        out
+        index_csv(&rows)
     }
 
     /// Writes `<out_dir>/<mission_id>.csv` for every mission and
@@ -253,6 +233,7 @@ impl Generated {
 
 #[cfg(test)]
 mod tests {
+    use super::super::index::INDEX_HEADER;
     use super::*;
 
     fn mission(vehicle_id: &str) -> GeneratedMission {
@@ -280,26 +261,6 @@ mod tests {
             dropped_hard_braking: 0,
             simulated_s: 100.0,
             missions: vec![mission("m00002"), mission("m00001")],
-        }
-    }
-
-    #[test]
-    fn fixed_matches_python_percent_f() {
-        // Values and the strings Python's f"{v:.Nf}" gives for them.
-        let cases = [
-            (0.5, 0, "0"),
-            (1.5, 0, "2"),
-            (2.5, 0, "2"),
-            (0.125, 2, "0.12"),
-            (-0.0, 3, "-0.000"),
-            (-0.0004, 3, "-0.000"),
-            (2.00005, 4, "2.0000"),
-            (12.3456789, 3, "12.346"),
-            (f64::NAN, 3, "nan"),
-            (f64::INFINITY, 3, "inf"),
-        ];
-        for (v, n, want) in cases {
-            assert_eq!(fixed(v, n), want, "{v} with {n} decimals");
         }
     }
 

@@ -11,14 +11,19 @@ mod csv_io;
 mod error;
 pub mod generated;
 mod grade;
+pub mod index;
+mod pyfmt;
 mod resample;
 pub mod standard;
+mod units;
 pub mod validate;
 
 pub use error::{CycleError, Location};
 pub use grade::{cumulative_distance_m, GradeOptions, GradeProfile};
+pub use index::{IndexError, IndexRow, INDEX_FILE};
 pub use standard::{standard_cycles, write_standard_cycles};
-pub use validate::{ProfileKind, SpeedUnit, MAX_ACCEL_MPS2, MAX_SPEED_KMH, MIN_SAMPLES};
+pub use units::{SpeedUnit, MAX_ACCEL_MPS2, MAX_SPEED_KMH, MIN_SAMPLES};
+pub use validate::ProfileKind;
 
 use validate::Columns;
 

@@ -7,61 +7,10 @@
 //! order is the one reported. Values in messages are in the column's own unit.
 
 use super::error::{CycleError, Location};
-
-/// Highest accepted speed in km/h.
-pub const MAX_SPEED_KMH: f64 = 250.0;
-/// Highest accepted |acceleration| between consecutive samples in m/s².
-pub const MAX_ACCEL_MPS2: f64 = 6.0;
-/// Smallest number of samples of a cycle.
-pub const MIN_SAMPLES: usize = 2;
+use super::units::{SpeedUnit, MAX_ACCEL_MPS2, MAX_SPEED_KMH, MIN_SAMPLES};
 
 /// Slack on the range limits so values written at a limit read back as valid.
 const SLACK: f64 = 1e-9;
-
-/// Unit of a speed column.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SpeedUnit {
-    /// `speed_mps`.
-    MetresPerSecond,
-    /// `speed_kmh`.
-    KilometresPerHour,
-}
-
-impl SpeedUnit {
-    /// Column name carrying this unit.
-    pub fn column(self) -> &'static str {
-        match self {
-            SpeedUnit::MetresPerSecond => "speed_mps",
-            SpeedUnit::KilometresPerHour => "speed_kmh",
-        }
-    }
-
-    /// Unit symbol.
-    pub fn symbol(self) -> &'static str {
-        match self {
-            SpeedUnit::MetresPerSecond => "m/s",
-            SpeedUnit::KilometresPerHour => "km/h",
-        }
-    }
-
-    /// Factor f with v [m/s] = f · v [unit].
-    pub fn to_mps(self) -> f64 {
-        match self {
-            SpeedUnit::MetresPerSecond => 1.0,
-            SpeedUnit::KilometresPerHour => 1.0 / 3.6,
-        }
-    }
-
-    fn expected_range(self) -> String {
-        match self {
-            SpeedUnit::MetresPerSecond => format!(
-                "a speed in [0, {:.3}] m/s (0 to {MAX_SPEED_KMH} km/h)",
-                MAX_SPEED_KMH / 3.6
-            ),
-            SpeedUnit::KilometresPerHour => format!("a speed in [0, {MAX_SPEED_KMH}] km/h"),
-        }
-    }
-}
 
 /// Which road profile column a cycle carries.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

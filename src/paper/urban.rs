@@ -2,6 +2,7 @@
 //! `index.csv`, and the committed, embedded cycle.
 
 use super::*;
+use crate::cycle::index::{self, IndexError};
 use crate::cycle::{Cycle, CycleError};
 use serde::Serialize;
 use std::path::Path;
@@ -53,44 +54,31 @@ impl IndexEntry {
     }
 }
 
-/// Parses a generated `index.csv` (`mission_id,...,duration_s,distance_m,elevation_gain_m,...`).
+/// Parses a generated `index.csv` ([`crate::cycle::index`]; the columns
+/// `mission_id,duration_s,distance_m,elevation_gain_m` are needed).
 pub fn parse_index(source: &str, text: &str) -> Result<Vec<IndexEntry>, PaperError> {
     let bad = |reason: String| PaperError::Index {
         path: source.to_string(),
         reason,
     };
-    let mut rdr = csv::ReaderBuilder::new()
-        .comment(Some(b'#'))
-        .trim(csv::Trim::All)
-        .from_reader(text.as_bytes());
-    let h = rdr.headers().map_err(|e| bad(e.to_string()))?.clone();
-    let col = |name: &str| {
-        h.iter().position(|c| c == name).ok_or_else(|| {
-            bad(format!(
-                "no `{name}` column; expected a generated index.csv"
-            ))
-        })
-    };
-    let (ci, cd, cs, ce) = (
-        col("mission_id")?,
-        col("duration_s")?,
-        col("distance_m")?,
-        col("elevation_gain_m")?,
-    );
-    let mut out = Vec::new();
-    for (i, rec) in rdr.records().enumerate() {
-        let rec = rec.map_err(|e| bad(e.to_string()))?;
-        let num = |c: usize, name: &str| {
-            rec.get(c)
-                .and_then(|v| v.parse::<f64>().ok())
-                .filter(|v| v.is_finite())
+    const NEEDED: [&str; 4] = ["mission_id", "duration_s", "distance_m", "elevation_gain_m"];
+    let rows = index::parse_index(text, &NEEDED).map_err(|e| match e {
+        IndexError::MissingColumn(name) => bad(format!(
+            "no `{name}` column; expected a generated index.csv"
+        )),
+        e => bad(e.to_string()),
+    })?;
+    let mut out = Vec::with_capacity(rows.len());
+    for (i, r) in rows.into_iter().enumerate() {
+        let num = |v: Option<f64>, name: &str| {
+            v.filter(|v| v.is_finite())
                 .ok_or_else(|| bad(format!("row {}: `{name}` is not a number", i + 2)))
         };
         out.push(IndexEntry {
-            mission_id: rec.get(ci).unwrap_or("").to_string(),
-            duration_s: num(cd, "duration_s")?,
-            distance_m: num(cs, "distance_m")?,
-            elevation_gain_m: num(ce, "elevation_gain_m")?,
+            duration_s: num(r.duration_s, "duration_s")?,
+            distance_m: num(r.distance_m, "distance_m")?,
+            elevation_gain_m: num(r.elevation_gain_m, "elevation_gain_m")?,
+            mission_id: r.mission_id,
         });
     }
     Ok(out)

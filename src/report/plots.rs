@@ -3,7 +3,8 @@
 //! mission features, and engine operating points on the NOx map.
 
 use crate::components::Engine;
-use crate::pareto::{pareto_points, Front};
+use crate::ocp::OperatingPoint;
+use crate::pareto::{pareto_points, parse_front_csv, Front, FrontRow};
 use crate::vehicle::candidates::CandidateSet;
 use crate::vehicle::Arch;
 use plotters::chart::MeshStyle;
@@ -70,80 +71,60 @@ pub struct FrontSeries {
 impl FrontSeries {
     /// The series of a computed front, normalised by the base values.
     pub fn from_front(arch: Arch, front: &Front, h2_0_g: f64, nox_0_g: f64) -> Self {
-        let n = |h2: f64, nox: f64| (nox / nox_0_g, h2 / h2_0_g);
-        let pareto: Vec<(f64, f64)> = pareto_points(&front.points)
-            .iter()
-            .map(|p| n(p.h2_g, p.nox_g))
-            .collect();
+        let xy = |p: &OperatingPoint| {
+            let (h2, nox) = p.normalised(h2_0_g, nox_0_g);
+            (nox, h2)
+        };
+        let pareto: Vec<(f64, f64)> = pareto_points(&front.points).into_iter().map(xy).collect();
         let dominated = front
             .points
             .iter()
-            .map(|p| n(p.h2_g, p.nox_g))
+            .map(xy)
             .filter(|q| !pareto.contains(q))
             .collect();
-        let star = &front.points[front.star];
-        let sq = &front.points[front.square];
         Self {
             arch,
             pareto,
             dominated,
-            star: Some(n(star.h2_g, star.nox_g)),
-            square: Some(n(sq.h2_g, sq.nox_g)),
+            star: Some(xy(&front.points[front.star])),
+            square: Some(xy(&front.points[front.square])),
             triangle: front
                 .triangle_reachable
-                .then(|| n(front.triangle_h2_g, front.triangle_nox_g)),
+                .then(|| (front.triangle_nox_g / nox_0_g, front.triangle_h2_g / h2_0_g)),
         }
     }
 
-    /// The series of a front CSV ([`Front::to_csv`]: `weight,h2_g,nox_g,
-    /// h2_norm,nox_norm,final_soc,pareto`); S▲ must be given (from the KPIs).
+    /// The series of a front CSV ([`FrontRow`]s, [`Front::to_csv`]); S▲
+    /// must be given (from the KPIs).
     pub fn from_csv(
         arch: Arch,
         source: &str,
         text: &str,
         triangle: Option<(f64, f64)>,
     ) -> Result<Self, PlotError> {
-        let mut rdr = csv::Reader::from_reader(text.as_bytes());
-        let bad = |e: String| PlotError::Data(format!("{source}: {e}"));
-        let h = rdr.headers().map_err(|e| bad(e.to_string()))?.clone();
-        let idx = |name: &str| {
-            h.iter()
-                .position(|c| c == name)
-                .ok_or_else(|| bad(format!("no `{name}` column; expected a front CSV")))
-        };
-        let (iw, ih, ix, ip) = (
-            idx("weight")?,
-            idx("h2_norm")?,
-            idx("nox_norm")?,
-            idx("pareto")?,
-        );
-        let mut all: Vec<(f64, f64, f64, bool)> = Vec::new();
-        for rec in rdr.records() {
-            let rec = rec.map_err(|e| bad(e.to_string()))?;
-            let num = |i: usize| {
-                rec.get(i)
-                    .and_then(|v| v.trim().parse::<f64>().ok())
-                    .ok_or_else(|| bad(format!("line {}: not a number", all.len() + 2)))
-            };
-            all.push((num(iw)?, num(ix)?, num(ih)?, rec.get(ip) == Some("1")));
+        let rows = parse_front_csv(text).map_err(|e| PlotError::Data(format!("{source}: {e}")))?;
+        if rows.is_empty() {
+            return Err(PlotError::Data(format!("{source}: no points")));
         }
-        if all.is_empty() {
-            return Err(bad("no points".into()));
-        }
-        let mut pareto: Vec<(f64, f64)> = all.iter().filter(|p| p.3).map(|p| (p.1, p.2)).collect();
+        let xy = |r: &FrontRow| (r.nox_norm, r.h2_norm);
+        let mut pareto: Vec<(f64, f64)> = rows.iter().filter(|r| r.pareto).map(xy).collect();
         pareto.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let star = all
+        let star = rows
             .iter()
-            .min_by(|a, b| a.0.total_cmp(&b.0))
-            .map(|p| (p.1, p.2));
-        let square = all
+            .min_by(|a, b| a.weight.total_cmp(&b.weight))
+            .map(xy);
+        let square = rows
             .iter()
-            .min_by(|a, b| a.1.total_cmp(&b.1).then(a.2.total_cmp(&b.2)))
-            .map(|p| (p.1, p.2));
+            .min_by(|a, b| {
+                a.nox_norm
+                    .total_cmp(&b.nox_norm)
+                    .then(a.h2_norm.total_cmp(&b.h2_norm))
+            })
+            .map(xy);
         Ok(Self {
             arch,
             pareto,
-            dominated: all.iter().filter(|p| !p.3).map(|p| (p.1, p.2)).collect(),
+            dominated: rows.iter().filter(|r| !r.pareto).map(xy).collect(),
             star,
             square,
             triangle,

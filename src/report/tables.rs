@@ -253,15 +253,15 @@ pub fn merge_rows(sets: Vec<(String, Vec<StudyRow>)>) -> Result<Vec<StudyRow>, T
     for (source, rows) in sets {
         for r in rows {
             let text = rows_to_csv(std::slice::from_ref(&r));
-            let key = (r.mission_id.clone(), r.arch);
+            let key = (r.key.mission_id.clone(), r.key.arch);
             match seen.get(&key) {
                 Some((first, t)) if *t == text => {
                     let _ = first;
                 }
                 Some((first, _)) => {
                     return Err(TableError::Conflict {
-                        mission: r.mission_id,
-                        arch: r.arch,
+                        mission: r.key.mission_id,
+                        arch: r.key.arch,
                         first: first.clone(),
                         second: source,
                     })
@@ -273,7 +273,7 @@ pub fn merge_rows(sets: Vec<(String, Vec<StudyRow>)>) -> Result<Vec<StudyRow>, T
             }
         }
     }
-    out.sort_by(|a, b| a.mission_id.cmp(&b.mission_id));
+    out.sort_by(|a, b| a.key.mission_id.cmp(&b.key.mission_id));
     Ok(out)
 }
 
@@ -301,14 +301,14 @@ pub fn kpi_table(rows: &[StudyRow]) -> Table {
         rows: rows
             .iter()
             .map(|r| {
-                let m = !r.s_tri_reachable;
+                let m = !r.kpis.s_tri_reachable;
                 vec![
-                    Cell::Text(r.mission_id.clone()),
-                    Cell::Text(r.arch.name().into()),
-                    Cell::Pct(r.dh2_add, m),
-                    Cell::Pct(r.dh2, m),
-                    Cell::Pct(r.f_x, false),
-                    Cell::Text(r.s_tri_reachable.to_string()),
+                    Cell::Text(r.key.mission_id.clone()),
+                    Cell::Text(r.key.arch.name().into()),
+                    Cell::Pct(r.kpis.dh2_add, m),
+                    Cell::Pct(r.kpis.dh2, m),
+                    Cell::Pct(r.kpis.f_x, false),
+                    Cell::Text(r.kpis.s_tri_reachable.to_string()),
                 ]
             })
             .collect(),
@@ -405,11 +405,12 @@ fn stats_of(family: &str, arch: Arch, rows: &[&StudyRow]) -> GroupStats {
         family: family.into(),
         arch,
         missions: n,
-        s_tri_share: rows.iter().filter(|r| r.s_tri_reachable).count() as f64 / n.max(1) as f64,
-        dh2_add: get(|r| r.dh2_add),
-        dh2: get(|r| r.dh2),
-        f_x: get(|r| r.f_x),
-        equal_nox: get(|r| r.equal_nox_h2_saving),
+        s_tri_share: rows.iter().filter(|r| r.kpis.s_tri_reachable).count() as f64
+            / n.max(1) as f64,
+        dh2_add: get(|r| r.kpis.dh2_add),
+        dh2: get(|r| r.kpis.dh2),
+        f_x: get(|r| r.kpis.f_x),
+        equal_nox: get(|r| r.kpis.equal_nox_h2_saving),
     }
 }
 
@@ -419,12 +420,12 @@ fn stats_of(family: &str, arch: Arch, rows: &[&StudyRow]) -> GroupStats {
 pub fn group_stats(rows: &[StudyRow]) -> Vec<GroupStats> {
     let mut groups: BTreeMap<(String, Arch), Vec<&StudyRow>> = BTreeMap::new();
     for r in rows {
-        let fam = if r.family.is_empty() {
+        let fam = if r.key.family.is_empty() {
             "-".to_string()
         } else {
-            r.family.clone()
+            r.key.family.clone()
         };
-        groups.entry((fam, r.arch)).or_default().push(r);
+        groups.entry((fam, r.key.arch)).or_default().push(r);
     }
     let families: std::collections::BTreeSet<&String> = groups.keys().map(|(f, _)| f).collect();
     let mut out: Vec<GroupStats> = groups
@@ -434,7 +435,7 @@ pub fn group_stats(rows: &[StudyRow]) -> Vec<GroupStats> {
     if families.len() > 1 {
         let mut by_arch: BTreeMap<Arch, Vec<&StudyRow>> = BTreeMap::new();
         for r in rows {
-            by_arch.entry(r.arch).or_default().push(r);
+            by_arch.entry(r.key.arch).or_default().push(r);
         }
         out.extend(by_arch.iter().map(|(a, v)| stats_of("all", *a, v)));
     }
@@ -496,6 +497,8 @@ pub fn stats_table(stats: &[GroupStats]) -> Table {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::kpi::Kpis;
+    use crate::study::{RowFeatures, RowKey};
 
     fn row(
         id: &str,
@@ -507,33 +510,39 @@ mod tests {
         reach: bool,
     ) -> StudyRow {
         StudyRow {
-            mission_id: id.into(),
-            arch,
-            family: fam.into(),
-            seed: String::new(),
-            input_fnv1a64: "0".into(),
-            duration_s: 100.0,
-            distance_m: 1000.0,
-            mean_speed_kmh: 36.0,
-            stops_per_km: 1.0,
-            elevation_gain_per_km: 0.0,
-            max_grade_pct: 0.0,
-            standstill_share: 0.1,
-            rpa_mps2: 0.1,
-            h2_0_g: 20.0,
-            nox_0_g: 0.1,
-            h2_star_g: 10.0,
-            nox_star_g: 0.1,
-            nox_min_g: 0.01,
-            h2_square_g: 12.0,
-            h2_tri_g: 11.0,
-            nox_tri_g: 0.01,
-            dh2_add,
-            dh2,
-            f_x,
-            s_tri_reachable: reach,
-            h2_equal_nox_g: 9.0,
-            equal_nox_h2_saving: 0.2,
+            key: RowKey {
+                mission_id: id.into(),
+                arch,
+                family: fam.into(),
+                seed: String::new(),
+                input_fnv1a64: "0".into(),
+            },
+            features: RowFeatures {
+                duration_s: 100.0,
+                distance_m: 1000.0,
+                mean_speed_kmh: 36.0,
+                stops_per_km: 1.0,
+                elevation_gain_per_km: 0.0,
+                max_grade_pct: 0.0,
+                standstill_share: 0.1,
+                rpa_mps2: 0.1,
+            },
+            kpis: Kpis {
+                h2_0_g: 20.0,
+                nox_0_g: 0.1,
+                h2_star_g: 10.0,
+                nox_star_g: 0.1,
+                nox_min_g: 0.01,
+                h2_square_g: 12.0,
+                h2_tri_g: 11.0,
+                nox_tri_g: 0.01,
+                dh2_add,
+                dh2,
+                f_x,
+                s_tri_reachable: reach,
+                h2_equal_nox_g: 9.0,
+                equal_nox_h2_saving: 0.2,
+            },
             front_points: 20,
         }
     }
@@ -622,7 +631,7 @@ mod tests {
         .unwrap();
         assert_eq!(merged, vec![a.clone(), b]);
         let mut a2 = a.clone();
-        a2.dh2 = 0.25;
+        a2.kpis.dh2 = 0.25;
         let err = merge_rows(vec![("x".into(), vec![a]), ("y".into(), vec![a2])]).unwrap_err();
         assert!(
             err.to_string().contains("mission `a`, mixed: x and y"),
@@ -633,7 +642,7 @@ mod tests {
     #[test]
     fn row_header_constant_matches_the_serialised_header() {
         let text = rows_to_csv(&[row("a", "", Arch::Mixed, 0.1, 0.2, 0.9, true)]);
-        let header = crate::study::ROW_HEADER.join(",");
+        let header = crate::study::row_header();
         assert_eq!(text.lines().next(), Some(header.as_str()));
         let back = crate::study::rows_from_csv("t", &text).unwrap();
         assert_eq!(back[0], row("a", "", Arch::Mixed, 0.1, 0.2, 0.9, true));

@@ -1,0 +1,65 @@
+//! File utilities shared by the commands that write result folders: atomic
+//! writes and the content hash that identifies an input file.
+
+use std::path::{Path, PathBuf};
+
+/// A file that could not be written or renamed.
+#[derive(Debug, thiserror::Error)]
+#[error("{path}: {cause}")]
+pub struct FileError {
+    /// The path.
+    pub path: String,
+    /// The cause.
+    pub cause: std::io::Error,
+}
+
+/// Writes `bytes` to `path` atomically (a `.tmp` sibling, then a rename), so
+/// the file is either complete or absent.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), FileError> {
+    let err = |path: &Path| {
+        let path = path.display().to_string();
+        move |cause| FileError { path, cause }
+    };
+    let mut tmp = path.as_os_str().to_owned();
+    tmp.push(".tmp");
+    let tmp = PathBuf::from(tmp);
+    std::fs::write(&tmp, bytes).map_err(err(&tmp))?;
+    std::fs::rename(&tmp, path).map_err(err(path))
+}
+
+/// FNV-1a 64-bit hash (offset basis 0xcbf29ce484222325, prime 0x100000001b3)
+/// of a file's bytes: identifies the input, not a cryptographic digest.
+pub fn fnv1a64(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
+}
+
+/// [`fnv1a64`] as 16 lower-case hex digits.
+pub fn fnv1a64_hex(bytes: &[u8]) -> String {
+    format!("{:016x}", fnv1a64(bytes))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fnv1a64_matches_reference_vectors() {
+        assert_eq!(fnv1a64(b""), 0xcbf2_9ce4_8422_2325);
+        assert_eq!(fnv1a64(b"a"), 0xaf63_dc4c_8601_ec8c);
+        assert_eq!(fnv1a64(b"foobar"), 0x8594_4171_f739_67e8);
+        assert_eq!(fnv1a64_hex(b"a"), "af63dc4c8601ec8c");
+    }
+
+    #[test]
+    fn write_atomic_leaves_no_temporary_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("a.csv");
+        write_atomic(&p, b"x\n").unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"x\n");
+        assert!(!dir.path().join("a.csv.tmp").exists());
+        let e = write_atomic(&dir.path().join("no/such/b.csv"), b"").unwrap_err();
+        assert!(e.to_string().contains("b.csv.tmp"), "{e}");
+    }
+}

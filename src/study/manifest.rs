@@ -1,0 +1,208 @@
+//! `manifest.json`: what is needed to reproduce a study, and the parts of it
+//! that must agree for a study to be resumed or its shards merged.
+
+use super::inputs::MissionInput;
+use super::shard::Shard;
+use super::{io_err, StudyError};
+use crate::evaluate::Settings;
+use crate::fsutil::fnv1a64_hex;
+use crate::vehicle::{Arch, VehicleParams};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// One input in the manifest.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct ManifestInput {
+    /// Mission id.
+    pub mission_id: String,
+    /// The cycle file as given.
+    pub path: String,
+    /// FNV-1a 64-bit hash of its bytes (None when unreadable).
+    pub fnv1a64: Option<String>,
+    /// Seed from its metadata.
+    pub seed: Option<String>,
+}
+
+/// Grid sizes (derived from the settings, for readers of the manifest).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct GridSizes {
+    /// SoC grid points.
+    pub soc_points: usize,
+    /// Engine torque levels.
+    pub engine_torque_steps: usize,
+    /// Engine speed levels (series).
+    pub engine_speed_steps: usize,
+    /// Split levels (mixed).
+    pub split_steps: usize,
+    /// Least points per front.
+    pub min_front_points: usize,
+}
+
+/// `manifest.json`: what is needed to reproduce a study.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct Manifest {
+    /// Crate name and version.
+    pub h2hev_version: String,
+    /// Architectures.
+    pub archs: Vec<Arch>,
+    /// Shard.
+    pub shard: Shard,
+    /// Numerical settings.
+    pub settings: Settings,
+    /// Grid sizes.
+    pub grid: GridSizes,
+    /// Vehicle parameters.
+    pub params: serde_json::Value,
+    /// Inputs of this shard.
+    pub inputs: Vec<ManifestInput>,
+    /// Distinct seeds of the inputs.
+    pub seeds: Vec<String>,
+    /// Missions in the inputs before sharding.
+    pub missions_total: usize,
+}
+
+/// The parts of a [`Manifest`] that make two studies one: shards with the
+/// same identity can be merged into one table.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Identity<'a> {
+    /// Architectures.
+    pub archs: &'a [Arch],
+    /// Numerical settings.
+    pub settings: &'a Settings,
+    /// Vehicle parameters.
+    pub params: &'a serde_json::Value,
+}
+
+impl Manifest {
+    /// The manifest of a run over `selected` (this shard's missions) of
+    /// `total` missions: the inputs are hashed and their seeds read here.
+    pub fn new(
+        archs: &[Arch],
+        shard: Shard,
+        settings: &Settings,
+        params: &VehicleParams,
+        selected: &[MissionInput],
+        total: usize,
+    ) -> Self {
+        let inputs: Vec<ManifestInput> = selected.iter().map(ManifestInput::of).collect();
+        let mut seeds: Vec<String> = inputs.iter().filter_map(|i| i.seed.clone()).collect();
+        seeds.sort();
+        seeds.dedup();
+        let s = settings;
+        let soc_points = crate::ocp::soc_grid(&params.battery, &s.dp)
+            .map(|g| g.len())
+            .unwrap_or(0);
+        Manifest {
+            h2hev_version: format!("{} {}", env!("CARGO_PKG_NAME"), env!("CARGO_PKG_VERSION")),
+            archs: archs.to_vec(),
+            shard,
+            settings: s.clone(),
+            grid: GridSizes {
+                soc_points,
+                engine_torque_steps: s.candidates.engine_torque_steps,
+                engine_speed_steps: s.candidates.engine_speed_steps,
+                split_steps: s.candidates.split_steps,
+                min_front_points: s.sweep.min_points,
+            },
+            params: serde_json::to_value(params).unwrap_or(serde_json::Value::Null),
+            inputs,
+            seeds,
+            missions_total: total,
+        }
+    }
+
+    /// Reads a `manifest.json`.
+    pub fn read(path: &Path) -> Result<Self, StudyError> {
+        let text = std::fs::read_to_string(path).map_err(io_err(path))?;
+        serde_json::from_str(&text).map_err(|e| StudyError::Corrupt {
+            path: path.display().to_string(),
+            reason: e.to_string(),
+        })
+    }
+
+    /// The text of `manifest.json` (pretty JSON and a line break).
+    pub fn to_json(&self) -> String {
+        let json = serde_json::to_string_pretty(self).expect("manifest serialises");
+        format!("{json}\n")
+    }
+
+    /// What must agree between shards of one study.
+    pub fn identity(&self) -> Identity<'_> {
+        Identity {
+            archs: &self.archs,
+            settings: &self.settings,
+            params: &self.params,
+        }
+    }
+
+    /// The first part in which a resumed run (`self`) differs from the run
+    /// that wrote `old`, as the words of an error message.
+    pub fn resume_mismatch(&self, old: &Manifest) -> Option<&'static str> {
+        if old.archs != self.archs {
+            Some("architecture list (--arch)")
+        } else if old.shard != self.shard {
+            Some("shard (--shard)")
+        } else if old.settings != self.settings {
+            Some("grid or DP settings")
+        } else if old.params != self.params {
+            Some("vehicle parameter set (--vehicle)")
+        } else {
+            None
+        }
+    }
+}
+
+impl ManifestInput {
+    /// The entry of one input: its hash and the seed of its metadata.
+    fn of(m: &MissionInput) -> Self {
+        let bytes = std::fs::read(&m.path).ok();
+        ManifestInput {
+            mission_id: m.id.clone(),
+            path: m.path.display().to_string(),
+            fnv1a64: bytes.as_deref().map(fnv1a64_hex),
+            seed: bytes
+                .as_deref()
+                .and_then(|b| metadata_seed(&String::from_utf8_lossy(b))),
+        }
+    }
+}
+
+/// The value of the `# seed:` comment line in the header of a cycle file.
+fn metadata_seed(text: &str) -> Option<String> {
+    text.lines()
+        .take_while(|l| l.trim_start().starts_with('#') || l.trim().is_empty())
+        .filter_map(|l| l.trim_start().strip_prefix('#'))
+        .filter_map(|l| l.split_once(':'))
+        .find(|(k, _)| k.trim() == "seed")
+        .map(|(_, v)| v.trim().to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn metadata_seed_reads_header_comments_only() {
+        assert_eq!(
+            metadata_seed("# network: x\n# seed: 7\ntime_s,speed_mps\n"),
+            Some("7".into())
+        );
+        assert_eq!(metadata_seed("time_s,speed_mps\n# seed: 7\n"), None);
+    }
+
+    #[test]
+    fn resume_names_the_first_differing_part() {
+        let params = VehicleParams::default();
+        let settings = Settings::standard();
+        let m = Manifest::new(&[Arch::Mixed], Shard::ALL, &settings, &params, &[], 0);
+        assert_eq!(m.resume_mismatch(&m), None);
+        let mut other = m.clone();
+        other.shard = Shard::new(1, 2).unwrap();
+        assert_eq!(m.resume_mismatch(&other), Some("shard (--shard)"));
+        assert_eq!(m.identity(), other.identity());
+        other.archs = vec![Arch::Series];
+        assert_ne!(m.identity(), other.identity());
+        let back: Manifest = serde_json::from_str(&m.to_json()).unwrap();
+        assert_eq!(back.identity(), m.identity());
+    }
+}
