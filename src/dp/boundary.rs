@@ -21,67 +21,16 @@
 //! final state lands in [a, b].
 
 use super::error::DpError;
-use super::forward::ForwardPass;
+use super::forward::{self, End, ForwardPass, Pick, Termination};
 use super::grid::StateGrid;
 use super::kernel::min_over_candidates;
 use super::problem::{Problem, Stage, Transition};
-use super::row::Row;
-use super::solver::{Solution, Termination};
-
-/// A next state within this share of a cell from a grid point takes that
-/// point's value (so rounding never turns an exact landing next to an
-/// infeasible point into +∞).
-pub(super) const ON_POINT: f64 = 1e-9;
+use super::row::{Boundary, Row, ON_POINT};
+use super::scan::best_in_row;
+use super::solver::Solution;
 
 /// Bisection steps for a boundary (interval width 1 → below 1e-13).
 const BISECTIONS: usize = 44;
-
-/// The feasible interval of one stage and the cost-to-go on its ends.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Boundary {
-    /// Lowest feasible state x_l.
-    pub lo: f64,
-    /// Cost-to-go at x_l.
-    pub j_lo: f64,
-    /// Highest feasible state x_h.
-    pub hi: f64,
-    /// Cost-to-go at x_h.
-    pub j_hi: f64,
-}
-
-impl Boundary {
-    const EMPTY: Boundary = Boundary {
-        lo: f64::INFINITY,
-        j_lo: f64::INFINITY,
-        hi: f64::NEG_INFINITY,
-        j_hi: f64::INFINITY,
-    };
-}
-
-/// Best candidate at `x` against Ĩ[J_k+1], lowest candidate on ties.
-#[inline(always)]
-fn best<S: Stage>(stage: &S, row: &Row, x: f64) -> (f64, usize, Option<Transition>) {
-    let nc = stage.num_candidates();
-    let (mut next, mut cost) = (vec![0.0; nc], vec![0.0; nc]);
-    stage.transitions_from(x, &mut next, &mut cost);
-    let mut best = f64::INFINITY;
-    let mut arg = None;
-    for c in 0..nc {
-        if next[c].is_nan() {
-            continue;
-        }
-        let v = cost[c] + row.interp(next[c]);
-        if v < best {
-            best = v;
-            arg = Some(c);
-        }
-    }
-    let chosen = arg.map(|c| Transition {
-        next_state: next[c],
-        cost: cost[c],
-    });
-    (best, arg.unwrap_or(0), chosen)
-}
 
 /// The feasible interval of a stage given that of the next one.
 fn stage_interval<S: Stage>(stage: &S, grid: &StateGrid, next: &Boundary) -> Option<(f64, f64)> {
@@ -227,9 +176,9 @@ impl StagePrep {
     pub(super) fn boundary<S: Stage>(&self, stage: &S) -> Boundary {
         Boundary {
             lo: self.x_l,
-            j_lo: best(stage, &self.next, self.x_l).0,
+            j_lo: best_in_row(stage, &self.next, self.x_l).0,
             hi: self.x_h,
-            j_hi: best(stage, &self.next, self.x_h).0,
+            j_hi: best_in_row(stage, &self.next, self.x_h).0,
         }
     }
 }
@@ -354,50 +303,24 @@ fn forward<P: Problem>(
     x0: f64,
 ) -> (ForwardPass, Termination) {
     let n = grid.len();
-    let n_stages = problem.num_stages();
-    let mut f = ForwardPass::start_only(x0);
-    let mut x = x0;
-    let mut first_miss = None;
-    for k in 0..n_stages {
-        let stage = problem.stage(k);
+    let pick = |k: usize, stage: &P::Stage<'_>, x: f64| {
         let row = Row::new(grid, &values[(k + 1) * n..(k + 2) * n], bounds[k + 1]);
-        let (v, c, tr) = best(&stage, &row, x);
-        let (c, tr) = match tr.filter(|_| v.is_finite()) {
-            Some(tr) => (c, tr),
-            None => match closest_to_interval(&stage, &bounds[k + 1], x) {
-                Some(ct) => {
-                    first_miss.get_or_insert((k, x));
-                    ct
-                }
-                None => {
-                    f.terminal_cost = f64::INFINITY;
-                    f.total_cost = f64::INFINITY;
-                    return (f, Termination::ForwardInfeasible { stage: k, state: x });
-                }
+        match best_in_row(stage, &row, x) {
+            (v, c, Some(tr)) if v.is_finite() => Pick::Candidate(c, tr),
+            _ => match closest_to_interval(stage, &bounds[k + 1], x) {
+                Some((c, tr)) => Pick::Fallback(c, tr),
+                None => Pick::Stop,
             },
-        };
-        f.candidates.push(c);
-        f.controls.push(stage.control_value(c));
-        f.stage_costs.push(tr.cost);
-        x = tr.next_state;
-        f.states.push(x);
-    }
-    let last = bounds[n_stages];
-    f.terminal_cost = if x >= last.lo && x <= last.hi {
-        0.0
-    } else {
-        f64::INFINITY
-    };
-    f.total_cost = f.stage_costs.iter().sum::<f64>() + f.terminal_cost;
-    let t = if let Some((stage, state)) = first_miss {
-        Termination::ForwardInfeasible { stage, state }
-    } else if f.terminal_cost.is_finite() {
-        Termination::Optimal
-    } else {
-        Termination::ForwardInfeasible {
-            stage: n_stages,
-            state: x,
         }
     };
-    (f, t)
+    let last = bounds[problem.num_stages()];
+    let end = |x: f64| End {
+        terminal_cost: if x >= last.lo && x <= last.hi {
+            0.0
+        } else {
+            f64::INFINITY
+        },
+        must_be_finite: true,
+    };
+    forward::run(problem, x0, pick, end)
 }

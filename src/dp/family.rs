@@ -18,11 +18,12 @@
 //! Each member's solution is bit-identical to its own solve (tested), so a
 //! family may be split across threads in any way without changing a result.
 
-use super::boundary::{check_window_inputs, finish, terminal_tables, Boundary, StagePrep};
+use super::boundary::{check_window_inputs, finish, terminal_tables, StagePrep};
 use super::error::DpError;
 use super::grid::StateGrid;
 use super::kernel::{min_over_shared, Target};
-use super::problem::{Problem, Stage};
+use super::problem::{Problem, SharedStage, Stage};
+use super::row::Boundary;
 use super::solver::Solution;
 
 /// Problems that share the candidates' next states (see the module docs).
@@ -41,20 +42,6 @@ pub trait Family: Sync {
 
     /// The shared view of stage `k`.
     fn shared(&self, k: usize) -> Self::Shared<'_>;
-}
-
-/// The candidates of one stage of a [`Family`], shared by its members.
-pub trait SharedStage {
-    /// Number of shared candidates (the union over the members).
-    fn num_candidates(&self) -> usize;
-
-    /// The next states f_k(x, c) of candidate `c` for a batch of states
-    /// (`NaN` where infeasible), bit-identical to what each member's own
-    /// [`Stage::transition_batch`] gives.
-    fn next_batch(&self, c: usize, states: &[f64], next: &mut [f64]);
-
-    /// Member `member`'s cost of candidate `c`, None if it does not offer it.
-    fn cost(&self, member: usize, c: usize) -> Option<f64>;
 }
 
 /// Solves every member of `family` with the final-state window [a, b] by the

@@ -2,8 +2,33 @@
 //! backward pass implies.
 
 use super::grid::StateGrid;
-use super::problem::{Problem, Stage};
-use super::solver::{best_strict, CostToGo, Policy, Termination};
+use super::problem::{Problem, Stage, Transition};
+use super::scan::best_strict;
+use super::tables::{CostToGo, Policy};
+
+/// Why a solve ended the way it did.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub enum Termination {
+    /// The backward pass found a finite cost-to-go at `x0` and the forward
+    /// pass completed every stage.
+    Optimal,
+    /// The cost-to-go at `x0` is infeasible (`+∞`, or `≥ my_inf` with DPM
+    /// conventions); the forward pass was not run.
+    InfeasibleAtStart {
+        /// The initial state.
+        x0: f64,
+    },
+    /// The forward pass found no feasible control at `stage` from `state`
+    /// (strict: no candidate with a finite cost-to-go; DPM: the interpolated
+    /// control is infeasible for the model). The trajectory up to `stage` is
+    /// kept in the [`ForwardPass`].
+    ForwardInfeasible {
+        /// Stage at which the forward pass stopped.
+        stage: usize,
+        /// The true state at the start of that stage.
+        state: f64,
+    },
+}
 
 /// Trajectory of a forward pass.
 ///
@@ -67,16 +92,77 @@ impl ForwardPass {
         self.stage_costs.iter().sum()
     }
 
-    fn finish(mut self, terminal_cost: f64) -> (Self, Termination) {
-        self.terminal_cost = terminal_cost;
-        self.total_cost = self.stage_cost_sum() + terminal_cost;
-        (self, Termination::Optimal)
-    }
-
     fn stop(self, stage: usize) -> (Self, Termination) {
         let state = self.final_state();
         (self, Termination::ForwardInfeasible { stage, state })
     }
+}
+
+/// What a convention applies at one stage from the true state.
+pub(super) enum Pick {
+    /// A candidate, with its transition.
+    Candidate(usize, Transition),
+    /// A candidate that misses the next stage's feasible set; the pass goes
+    /// on and its termination names the first such stage.
+    Fallback(usize, Transition),
+    /// An interpolated control value, with its transition.
+    Control(f64, Transition),
+    /// Nothing applies: the pass stops at this stage.
+    Stop,
+}
+
+/// How a pass ends at the final state `x_N`.
+pub(super) struct End {
+    /// The terminal cost at `x_N`.
+    pub(super) terminal_cost: f64,
+    /// Whether a `+∞` terminal cost makes the pass infeasible at stage `N`.
+    pub(super) must_be_finite: bool,
+}
+
+/// The forward pass of every convention: from `x0`, apply at each stage
+/// what `pick` chooses at the true state, `x_{k+1} = f_k(x_k, u_k)`, record
+/// the trajectory, and close it with `end(x_N)`.
+pub(super) fn run<P: Problem>(
+    problem: &P,
+    x0: f64,
+    mut pick: impl FnMut(usize, &P::Stage<'_>, f64) -> Pick,
+    end: impl FnOnce(f64) -> End,
+) -> (ForwardPass, Termination) {
+    let n_stages = problem.num_stages();
+    let mut fp = ForwardPass::with_capacity(x0, n_stages);
+    let mut x = x0;
+    let mut first_miss = None;
+    for k in 0..n_stages {
+        let stage = problem.stage(k);
+        let (candidate, control, tr) = match pick(k, &stage, x) {
+            Pick::Candidate(c, tr) => (Some(c), stage.control_value(c), tr),
+            Pick::Fallback(c, tr) => {
+                first_miss.get_or_insert((k, x));
+                (Some(c), stage.control_value(c), tr)
+            }
+            Pick::Control(u, tr) => (None, u, tr),
+            Pick::Stop => return fp.stop(k),
+        };
+        x = tr.next_state;
+        fp.states.push(x);
+        fp.candidates.extend(candidate);
+        fp.controls.push(control);
+        fp.stage_costs.push(tr.cost);
+    }
+    let end = end(x);
+    fp.terminal_cost = end.terminal_cost;
+    fp.total_cost = fp.stage_cost_sum() + end.terminal_cost;
+    let termination = match first_miss {
+        Some((stage, state)) => Termination::ForwardInfeasible { stage, state },
+        None if end.must_be_finite && !end.terminal_cost.is_finite() => {
+            Termination::ForwardInfeasible {
+                stage: n_stages,
+                state: x,
+            }
+        }
+        None => Termination::Optimal,
+    };
+    (fp, termination)
 }
 
 /// Strict forward pass: at every stage re-optimise at the true state,
@@ -88,25 +174,18 @@ pub(super) fn forward_strict<P: Problem>(
     cost_to_go: &CostToGo,
     x0: f64,
 ) -> (ForwardPass, Termination) {
-    let n_stages = problem.num_stages();
-    let mut fp = ForwardPass::with_capacity(x0, n_stages);
-    let mut x = x0;
-    for k in 0..n_stages {
-        let stage = problem.stage(k);
+    let pick = |k: usize, stage: &P::Stage<'_>, x: f64| {
         let nc = stage.num_candidates();
-        let (best, c, tr) = best_strict(&stage, nc, grid, cost_to_go.row(k + 1), x);
-        let tr = match tr {
-            Some(tr) if best.is_finite() => tr,
-            _ => return fp.stop(k),
-        };
-        x = tr.next_state;
-        fp.states.push(x);
-        fp.candidates.push(c);
-        fp.controls.push(stage.control_value(c));
-        fp.stage_costs.push(tr.cost);
-    }
-    let terminal = grid.interp(cost_to_go.row(n_stages), x);
-    fp.finish(terminal)
+        match best_strict(stage, nc, grid, cost_to_go.row(k + 1), x) {
+            (best, c, Some(tr)) if best.is_finite() => Pick::Candidate(c, tr),
+            _ => Pick::Stop,
+        }
+    };
+    let end = |x: f64| End {
+        terminal_cost: grid.interp(cost_to_go.row(problem.num_stages()), x),
+        must_be_finite: false,
+    };
+    run(problem, x0, pick, end)
 }
 
 /// DPM forward pass: `u_k = I_clamp[Uo_k](x_k)` (linear interpolation of the
@@ -122,30 +201,26 @@ pub(super) fn forward_dpm<P: Problem>(
     terminal: &[f64],
     x0: f64,
 ) -> (ForwardPass, Termination) {
-    let n_stages = problem.num_stages();
-    let mut fp = ForwardPass::with_capacity(x0, n_stages);
-    let mut x = x0;
-    for k in 0..n_stages {
+    let pick = |k: usize, stage: &P::Stage<'_>, x: f64| {
         if x.is_nan() {
-            return fp.stop(k);
+            return Pick::Stop;
         }
-        let stage = problem.stage(k);
         let (i, t) = grid.locate(x);
         let ua = stage.control_value(policy.candidate(k, i));
         let ub = stage.control_value(policy.candidate(k, i + 1));
         let u = ua + t * (ub - ua);
-        let Some(tr) = stage.transition_at_control(u, x) else {
-            return fp.stop(k);
-        };
-        x = tr.next_state;
-        fp.states.push(x);
-        fp.controls.push(u);
-        fp.stage_costs.push(tr.cost);
-    }
-    let terminal = if x.is_nan() {
-        f64::INFINITY
-    } else {
-        grid.interp_clamped(terminal, x)
+        match stage.transition_at_control(u, x) {
+            Some(tr) => Pick::Control(u, tr),
+            None => Pick::Stop,
+        }
     };
-    fp.finish(terminal)
+    let end = |x: f64| End {
+        terminal_cost: if x.is_nan() {
+            f64::INFINITY
+        } else {
+            grid.interp_clamped(terminal, x)
+        },
+        must_be_finite: false,
+    };
+    run(problem, x0, pick, end)
 }

@@ -10,8 +10,7 @@
 //! every vector width, and floating-point contraction into fused
 //! multiply-adds is never enabled by the compiler.
 
-use super::family::SharedStage;
-use super::problem::{BatchCost, Stage};
+use super::problem::{BatchCost, SharedStage, Stage};
 pub(super) use super::row::Target;
 use super::row::{accumulate, accumulate_shared, Row};
 

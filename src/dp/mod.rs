@@ -1,20 +1,25 @@
 //! Generic backward/forward dynamic programming over a one-dimensional state
 //! grid.
 //!
-//! The split follows the problem / solver state / runner pattern:
-//! - [`problem`]: the traits a problem implements ([`Problem`], [`Stage`]) and
-//!   the [`Transition`] one candidate produces;
+//! The split follows the problem / solver state / runner pattern; each
+//! module uses only those above it in this list:
+//! - [`error`]: [`DpError`] for inputs the solver refuses;
 //! - [`grid`]: the [`StateGrid`] and its linear interpolation;
-//! - [`solver`]: the options ([`DpOptions`], [`Conventions`]), the backward
-//!   pass tables ([`CostToGo`], [`Policy`]) and the runner [`solve`], which
-//!   returns a [`Solution`] with a [`Termination`] reason;
-//! - [`boundary`]: the final-state window by the boundary-line method,
-//!   with the cost-to-go row it interpolates (`row`) and the hot loop
-//!   compiled per vector width (`kernel`);
+//! - [`problem`]: the traits a problem implements ([`Problem`], [`Stage`],
+//!   and [`SharedStage`] for a family) and the [`Transition`] one candidate
+//!   produces;
+//! - `row`: a cost-to-go row with its feasible interval ([`Boundary`]) and
+//!   its interpolation at a batch of next states;
+//! - `scan`: the best candidate at one state, for every convention;
+//! - [`tables`]: what a backward pass keeps ([`CostToGo`], [`Policy`]);
+//! - [`forward`]: the forward pass on the true model ([`ForwardPass`]), one
+//!   loop for every convention, and its [`Termination`] reason;
+//! - `kernel`: the backward pass's hot loop, compiled per vector width;
+//! - [`solver`]: the options ([`DpOptions`], [`Conventions`]) and the runner
+//!   [`solve`], which returns a [`Solution`];
+//! - [`boundary`]: the final-state window by the boundary-line method;
 //! - [`family`]: problems that share their dynamics ([`Family`]), solved in
-//!   one backward pass ([`solve_family_with_final_window`]);
-//! - [`forward`]: the forward pass on the true model ([`ForwardPass`]);
-//! - [`error`]: [`DpError`] for inputs the solver refuses.
+//!   one backward pass ([`solve_family_with_final_window`]).
 //!
 //! Two conventions are available. [`Conventions::Strict`] (the default) uses
 //! `+∞` for infeasibility and re-optimises at the true state in the forward
@@ -56,16 +61,20 @@ pub mod grid;
 mod kernel;
 pub mod problem;
 mod row;
+mod scan;
 pub mod solver;
+pub mod tables;
 
-pub use boundary::{solve_with_final_window, Boundary};
+pub use boundary::solve_with_final_window;
 pub use error::DpError;
-pub use family::{solve_family_with_final_window, Family, SharedStage};
-pub use forward::ForwardPass;
+pub use family::{solve_family_with_final_window, Family};
+pub use forward::{ForwardPass, Termination};
 pub use grid::StateGrid;
 pub use kernel::vector_width;
-pub use problem::{BatchCost, Problem, Stage, Transition};
-pub use solver::{solve, Conventions, CostToGo, DpOptions, Policy, Solution, Termination};
+pub use problem::{BatchCost, Problem, SharedStage, Stage, Transition};
+pub use row::Boundary;
+pub use solver::{solve, Conventions, DpOptions, Solution};
+pub use tables::{CostToGo, Policy};
 
 #[cfg(test)]
 mod tests;

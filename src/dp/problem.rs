@@ -129,3 +129,17 @@ pub enum BatchCost {
     /// One cost per state, written to the batch's cost slice.
     PerState,
 }
+
+/// The candidates of one stage of a [`Family`](super::Family), shared by its members.
+pub trait SharedStage {
+    /// Number of shared candidates (the union over the members).
+    fn num_candidates(&self) -> usize;
+
+    /// The next states f_k(x, c) of candidate `c` for a batch of states
+    /// (`NaN` where infeasible), bit-identical to what each member's own
+    /// [`Stage::transition_batch`] gives.
+    fn next_batch(&self, c: usize, states: &[f64], next: &mut [f64]);
+
+    /// Member `member`'s cost of candidate `c`, None if it does not offer it.
+    fn cost(&self, member: usize, c: usize) -> Option<f64>;
+}

@@ -1,8 +1,34 @@
 //! A cost-to-go row Ĩ[J_k+1] with its feasible interval, and its
 //! interpolation at a batch of next states (the backward pass's hot loop).
 
-use super::boundary::{Boundary, ON_POINT};
 use super::grid::StateGrid;
+
+/// A next state within this share of a cell from a grid point takes that
+/// point's value (so rounding never turns an exact landing next to an
+/// infeasible point into +∞).
+pub(super) const ON_POINT: f64 = 1e-9;
+
+/// The feasible interval of one stage and the cost-to-go on its ends.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Boundary {
+    /// Lowest feasible state x_l.
+    pub lo: f64,
+    /// Cost-to-go at x_l.
+    pub j_lo: f64,
+    /// Highest feasible state x_h.
+    pub hi: f64,
+    /// Cost-to-go at x_h.
+    pub j_hi: f64,
+}
+
+impl Boundary {
+    pub(super) const EMPTY: Boundary = Boundary {
+        lo: f64::INFINITY,
+        j_lo: f64::INFINITY,
+        hi: f64::NEG_INFINITY,
+        j_hi: f64::INFINITY,
+    };
+}
 
 /// A cost-to-go row with its feasible interval, ready for fast interpolation.
 ///

@@ -32,9 +32,11 @@
 //! `4·N·n_x` bytes when a stage has more than 65 536 candidates.
 
 use super::error::DpError;
-use super::forward::{self, ForwardPass};
+use super::forward::{self, ForwardPass, Termination};
 use super::grid::StateGrid;
 use super::problem::{Problem, Stage, Transition};
+use super::scan::best_strict;
+use super::tables::{CostToGo, Policy};
 
 /// Conventions of a solve: how infeasibility, the grid bounds and the forward
 /// pass are treated.
@@ -80,124 +82,6 @@ impl DpOptions {
             keep_tables: false,
         }
     }
-}
-
-/// Cost-to-go `J_k(x_i)` of every stage `k = 0..=N` on the grid, row-major.
-#[derive(Clone, Debug, PartialEq)]
-pub struct CostToGo {
-    n_points: usize,
-    values: Vec<f64>,
-}
-
-impl CostToGo {
-    /// Number of rows, `N + 1` (row `N` is the terminal cost).
-    pub fn num_rows(&self) -> usize {
-        self.values.len() / self.n_points
-    }
-
-    /// The row `J_k` (one value per grid point).
-    #[inline]
-    pub fn row(&self, k: usize) -> &[f64] {
-        &self.values[k * self.n_points..(k + 1) * self.n_points]
-    }
-
-    /// Bytes held by the table.
-    pub fn memory_bytes(&self) -> usize {
-        self.values.len() * std::mem::size_of::<f64>()
-    }
-}
-
-#[derive(Clone, Debug, PartialEq)]
-enum PolicyIndices {
-    U16(Vec<u16>),
-    U32(Vec<u32>),
-}
-
-/// Optimal candidate `Uo_k(x_i)` of every stage `k = 0..N` on the grid
-/// (DPM conventions), stored as compact candidate indices.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Policy {
-    n_points: usize,
-    indices: PolicyIndices,
-}
-
-impl Policy {
-    fn new(n_stages: usize, n_points: usize) -> Self {
-        Policy {
-            n_points,
-            indices: PolicyIndices::U16(vec![0; n_stages * n_points]),
-        }
-    }
-
-    /// Number of stages `N`.
-    pub fn num_stages(&self) -> usize {
-        let len = match &self.indices {
-            PolicyIndices::U16(v) => v.len(),
-            PolicyIndices::U32(v) => v.len(),
-        };
-        len / self.n_points
-    }
-
-    /// Index of the optimal candidate at stage `k`, grid point `i`.
-    #[inline]
-    pub fn candidate(&self, k: usize, i: usize) -> usize {
-        let at = k * self.n_points + i;
-        match &self.indices {
-            PolicyIndices::U16(v) => v[at] as usize,
-            PolicyIndices::U32(v) => v[at] as usize,
-        }
-    }
-
-    /// Bytes held by the table.
-    pub fn memory_bytes(&self) -> usize {
-        match &self.indices {
-            PolicyIndices::U16(v) => v.len() * 2,
-            PolicyIndices::U32(v) => v.len() * 4,
-        }
-    }
-
-    /// Make room for candidate indices up to `num_candidates - 1`.
-    fn reserve_width(&mut self, num_candidates: usize) {
-        if num_candidates > usize::from(u16::MAX) + 1 {
-            if let PolicyIndices::U16(v) = &self.indices {
-                self.indices = PolicyIndices::U32(v.iter().map(|&c| u32::from(c)).collect());
-            }
-        }
-    }
-
-    #[inline]
-    fn set(&mut self, k: usize, i: usize, candidate: usize) {
-        let at = k * self.n_points + i;
-        match &mut self.indices {
-            // `reserve_width` guarantees the index fits.
-            PolicyIndices::U16(v) => v[at] = candidate as u16,
-            PolicyIndices::U32(v) => v[at] = candidate as u32,
-        }
-    }
-}
-
-/// Why a solve ended the way it did.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub enum Termination {
-    /// The backward pass found a finite cost-to-go at `x0` and the forward
-    /// pass completed every stage.
-    Optimal,
-    /// The cost-to-go at `x0` is infeasible (`+∞`, or `≥ my_inf` with DPM
-    /// conventions); the forward pass was not run.
-    InfeasibleAtStart {
-        /// The initial state.
-        x0: f64,
-    },
-    /// The forward pass found no feasible control at `stage` from `state`
-    /// (strict: no candidate with a finite cost-to-go; DPM: the interpolated
-    /// control is infeasible for the model). The trajectory up to `stage` is
-    /// kept in the [`ForwardPass`].
-    ForwardInfeasible {
-        /// Stage at which the forward pass stopped.
-        stage: usize,
-        /// The true state at the start of that stage.
-        state: f64,
-    },
 }
 
 /// Result of [`solve`].
@@ -340,33 +224,6 @@ fn table_len(rows: usize, points: usize) -> Result<usize, DpError> {
         return Err(err);
     }
     Ok(len)
-}
-
-/// Best candidate at state `x` under strict conventions:
-/// `min_c [g(x, c) + I[next](f(x, c))]`, lowest candidate on ties.
-/// Returns `(+∞, 0, None)` when no candidate is finite.
-#[inline(always)]
-pub(super) fn best_strict<S: Stage>(
-    stage: &S,
-    num_candidates: usize,
-    grid: &StateGrid,
-    next: &[f64],
-    x: f64,
-) -> (f64, usize, Option<Transition>) {
-    let mut best = f64::INFINITY;
-    let mut arg = 0;
-    let mut chosen = None;
-    for c in 0..num_candidates {
-        if let Some(tr) = stage.transition(c, x) {
-            let v = tr.cost + grid.interp(next, tr.next_state);
-            if v < best {
-                best = v;
-                arg = c;
-                chosen = Some(tr);
-            }
-        }
-    }
-    (best, arg, chosen)
 }
 
 fn backward_strict<P: Problem>(
