@@ -153,6 +153,11 @@ pub struct MissionArgs {
     /// Altitude smoothing window for the grade, m.
     #[arg(long, default_value_t = 30.0)]
     pub grade_window_m: f64,
+    /// Also check the trip rules of RDE tests (distance shares, part lengths,
+    /// duration, urban mean speed, time above 100 km/h, elevation gain, start
+    /// and end altitude, order) and print which rules each cycle meets.
+    #[arg(long)]
+    pub rde: bool,
 }
 
 /// `h2hev vehicle ...`

@@ -6,6 +6,10 @@
 //! acceleration a_k = (v_k+1 − v_k)/Δt and the mean grade of its two
 //! samples. With this choice Σ v̄_k·Δt is the trapezoidal distance of the
 //! cycle and Σ e_m·m·a_k·v̄_k·Δt is exactly the change of kinetic energy.
+//!
+//! [`rde`] checks the trip rules of RDE tests on a cycle.
+
+pub mod rde;
 
 use crate::cycle::{Cycle, CycleError, GradeOptions, GradeProfile};
 use crate::vehicle::Road;

@@ -4,6 +4,7 @@ use super::print_json;
 use crate::cli::MissionArgs;
 use anyhow::{Context, Result};
 use h2hev::cycle::{Cycle, GradeOptions};
+use h2hev::mission::rde::RdeCheck;
 use h2hev::mission::{Features, Mission};
 use serde::Serialize;
 use std::process::ExitCode;
@@ -14,6 +15,8 @@ struct Row<'a> {
     file: String,
     #[serde(flatten)]
     features: &'a Features,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    rde: Option<RdeCheck>,
 }
 
 pub fn run(a: MissionArgs) -> Result<ExitCode> {
@@ -21,22 +24,27 @@ pub fn run(a: MissionArgs) -> Result<ExitCode> {
         window_m: a.grade_window_m,
         ..GradeOptions::default()
     };
-    let missions = a
-        .files
-        .iter()
-        .map(|f| {
-            let c = Cycle::read_csv(f)?;
-            Mission::from_cycle(&c, &opts)
-                .with_context(|| format!("building the mission of {}", f.display()))
-        })
-        .collect::<Result<Vec<_>>>()?;
+    let mut missions = Vec::new();
+    let mut checks = Vec::new();
+    for f in &a.files {
+        let c = Cycle::read_csv(f)?;
+        let context = || format!("building the mission of {}", f.display());
+        missions.push(Mission::from_cycle(&c, &opts).with_context(context)?);
+        if a.rde {
+            checks.push(Some(RdeCheck::of_cycle(&c).with_context(context)?));
+        } else {
+            checks.push(None);
+        }
+    }
     let rows: Vec<Row> = missions
         .iter()
         .zip(&a.files)
-        .map(|(m, f)| Row {
+        .zip(checks)
+        .map(|((m, f), rde)| Row {
             mission: &m.name,
             file: f.display().to_string(),
             features: &m.features,
+            rde,
         })
         .collect();
     if a.json {
@@ -47,11 +55,21 @@ pub fn run(a: MissionArgs) -> Result<ExitCode> {
         }
         return Ok(ExitCode::SUCCESS);
     }
+    print_features(&rows);
+    for r in &rows {
+        if let Some(check) = &r.rde {
+            print_rde(r.mission, check);
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn print_features(rows: &[Row]) {
     println!(
         "{:<28} {:>8} {:>9} {:>7} {:>7} {:>5} {:>7} {:>8} {:>6} {:>5}",
         "mission", "dur_s", "dist_km", "v_kmh", "vmov", "stops", "stand%", "gain_m", "maxg%", "RPA"
     );
-    for r in &rows {
+    for r in rows {
         let f = r.features;
         println!(
             "{:<28} {:>8.0} {:>9.3} {:>7.1} {:>7.1} {:>5} {:>7.1} {:>8.1} {:>6.1} {:>5.3}",
@@ -67,5 +85,22 @@ pub fn run(a: MissionArgs) -> Result<ExitCode> {
             f.rpa_mps2
         );
     }
-    Ok(ExitCode::SUCCESS)
+}
+
+fn print_rde(mission: &str, check: &RdeCheck) {
+    println!(
+        "\nRDE trip rules, {mission}: {} of {} met",
+        check.met, check.total
+    );
+    println!(
+        "{:<40} {:>10} {:<9} {:<18} met",
+        "rule", "value", "unit", "bound"
+    );
+    for r in &check.rules {
+        let met = if r.met { "yes" } else { "no" };
+        println!(
+            "{:<40} {:>10.1} {:<9} {:<18} {met}",
+            r.rule, r.value, r.unit, r.bound
+        );
+    }
 }
