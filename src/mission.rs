@@ -169,8 +169,8 @@ impl Features {
             stages
                 .iter()
                 .filter(|s| s.speed_mps * 3.6 > lo && s.speed_mps * 3.6 <= hi)
-                .map(|s| s.speed_mps)
-                .sum::<f64>()
+                // fold from +0.0: an empty f64 sum is −0.0
+                .fold(0.0, |acc, s| acc + s.speed_mps)
                 / distance_m.max(1e-9)
         };
         let weighted: Vec<(f64, f64)> = stages
