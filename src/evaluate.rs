@@ -12,8 +12,10 @@ use crate::vehicle::{Arch, VehicleParams};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
-/// Every numerical setting of an evaluation (recorded in manifests).
-#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+/// Every numerical setting of an evaluation (recorded in manifests). The
+/// default is [`Settings::standard`]; [`Settings::validate`] checks the
+/// ranges of the grids.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Settings {
     /// Control discretisation.
@@ -33,10 +35,30 @@ impl Settings {
     pub fn standard() -> Self {
         let g = GradeOptions::default();
         Self {
+            candidates: CandidateGrid::default(),
+            dp: DpSettings::default(),
+            sweep: SweepSettings::default(),
             grade_window_m: g.window_m,
             grade_max: g.max_abs_grade,
-            ..Default::default()
         }
+    }
+
+    /// Refuses grids too coarse to give a front: a SoC step outside
+    /// (0, 0.05], fewer than 2 engine torque or speed levels, no split level,
+    /// fewer than 3 points per front.
+    pub fn validate(&self) -> Result<(), SettingsError> {
+        let step = self.dp.soc_step;
+        if !(step > 0.0 && step <= 0.05) {
+            return Err(SettingsError::SocStep(step));
+        }
+        let c = &self.candidates;
+        if c.engine_torque_steps < 2 || c.engine_speed_steps < 2 || c.split_steps < 1 {
+            return Err(SettingsError::ControlSteps);
+        }
+        if self.sweep.min_points < 3 {
+            return Err(SettingsError::FrontPoints(self.sweep.min_points));
+        }
+        Ok(())
     }
 
     /// The settings with the SoC step halved and every control resolution
@@ -55,6 +77,27 @@ impl Settings {
             max_abs_grade: self.grade_max,
         }
     }
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Self::standard()
+    }
+}
+
+/// Settings that cannot give a front (the messages name the command-line
+/// options that set them).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SettingsError {
+    /// The SoC grid step.
+    #[error("--soc-step {0} is out of range; expected a step in (0, 0.05]")]
+    SocStep(f64),
+    /// The control grid.
+    #[error("--torque-steps and --speed-steps must be at least 2, --split-steps at least 1")]
+    ControlSteps,
+    /// The least number of points per front.
+    #[error("--points {0} is too few; expected at least 3")]
+    FrontPoints(usize),
 }
 
 /// Errors of an evaluation.
@@ -176,4 +219,31 @@ pub fn evaluate_mission(
         .map(|&a| evaluate_arch(params, mission, &base, a, settings))
         .collect::<Result<Vec<_>, _>>()?;
     Ok(MissionResult { base, archs })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_default_settings_are_the_standard_ones_and_valid() {
+        let s = Settings::default();
+        assert_eq!(s, Settings::standard());
+        assert!(s.grade_window_m > 0.0);
+        assert_eq!(s.validate(), Ok(()));
+    }
+
+    #[test]
+    fn validate_refuses_grids_too_coarse_for_a_front() {
+        let mut s = Settings::standard();
+        s.dp.soc_step = 0.1;
+        assert_eq!(s.validate(), Err(SettingsError::SocStep(0.1)));
+        let mut s = Settings::standard();
+        s.candidates.split_steps = 0;
+        assert_eq!(s.validate(), Err(SettingsError::ControlSteps));
+        let mut s = Settings::standard();
+        s.sweep.min_points = 2;
+        let e = s.validate().unwrap_err();
+        assert_eq!(e.to_string(), "--points 2 is too few; expected at least 3");
+    }
 }

@@ -70,20 +70,7 @@ pub fn settings_from(model: &ModelArgs, grid: &GridArgs) -> Result<Settings> {
     s.candidates.prune = !grid.no_prune;
     s.dp.final_soc_window = grid.final_soc_window;
     s.sweep.min_points = grid.points;
-    anyhow::ensure!(
-        grid.soc_step > 0.0 && grid.soc_step <= 0.05,
-        "--soc-step {} is out of range; expected a step in (0, 0.05]",
-        grid.soc_step
-    );
-    anyhow::ensure!(
-        grid.torque_steps >= 2 && grid.speed_steps >= 2 && grid.split_steps >= 1,
-        "--torque-steps and --speed-steps must be at least 2, --split-steps at least 1"
-    );
-    anyhow::ensure!(
-        grid.points >= 3,
-        "--points {} is too few; expected at least 3",
-        grid.points
-    );
+    s.validate()?;
     Ok(s)
 }
 

@@ -81,8 +81,10 @@ struct Derived {
 }
 
 impl Default for Engine {
+    /// The engine of MODEL.md §4, prepared: its curves are built, so it can
+    /// be evaluated at once.
     fn default() -> Self {
-        Self {
+        let mut engine = Self {
             speed_min_radps: 105.0,
             speed_max_radps: 630.0,
             full_load_speed_radps: vec![90.0, 105.0, 150.0, 200.0, 509.0],
@@ -112,7 +114,11 @@ impl Default for Engine {
             fuel_map_csv: None,
             nox_map_csv: None,
             derived: None,
-        }
+        };
+        engine
+            .prepare(Path::new("."))
+            .expect("the default engine parameters are valid");
+        engine
     }
 }
 
@@ -184,6 +190,9 @@ impl Engine {
         Ok(())
     }
 
+    /// The curves and maps built by [`Engine::prepare`]. Every engine of a
+    /// [`VehicleParams`](crate::vehicle::VehicleParams) is prepared when the
+    /// parameters are loaded, and [`Engine::default`] is prepared.
     fn derived(&self) -> &Derived {
         self.derived
             .as_ref()
@@ -321,6 +330,13 @@ mod tests {
         let mut e = Engine::default();
         e.prepare(Path::new(".")).unwrap();
         e
+    }
+
+    #[test]
+    fn the_default_engine_is_prepared() {
+        let (h2, nox) = Engine::default().operate(300.0, 100.0).unwrap();
+        let (h2_p, nox_p) = engine().operate(300.0, 100.0).unwrap();
+        assert!((h2 - h2_p).abs() < 1e-12 && (nox - nox_p).abs() < 1e-12);
     }
 
     #[test]

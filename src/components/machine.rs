@@ -1,5 +1,6 @@
 //! Electric machine, used as traction motor and as generator (MODEL.md §5;
-//! paper eqs. 15–16): torque limits and the electric power P = T·ω + P_l(T, ω).
+//! paper eqs. 15–16): torque limits and the electric power P = T·ω + P_l(ω, T).
+//! As every component method, they take the speed first, then the torque.
 
 use super::{check_range, ParamError};
 use crate::maps::{Map2d, MapError};
@@ -75,8 +76,8 @@ impl Machine {
             .then(|| self.peak_torque_nm.min(self.rated_power_w / w.max(1e-9)))
     }
 
-    /// Loss P_l(T, ω), W; a machine at rest with no torque is switched off (0 W).
-    pub fn loss(&self, torque: f64, speed: f64) -> Option<f64> {
+    /// Loss P_l(ω, T), W; a machine at rest with no torque is switched off (0 W).
+    pub fn loss(&self, speed: f64, torque: f64) -> Option<f64> {
         if torque == 0.0 && speed == 0.0 {
             return Some(0.0);
         }
@@ -94,14 +95,14 @@ impl Machine {
         Some(c0 + c1 * t + c2 * t * t + c3 * w + c4 * w * w + c5 * w * w * w + c6 * field * field)
     }
 
-    /// Electric power P = T·ω + P_l(T, ω), W (positive when motoring);
+    /// Electric power P = T·ω + P_l(ω, T), W (positive when motoring);
     /// `None` beyond the torque/speed limits or outside a measured map.
-    pub fn electric_power(&self, torque: f64, speed: f64) -> Option<f64> {
+    pub fn electric_power(&self, speed: f64, torque: f64) -> Option<f64> {
         let limit = self.max_torque(speed)?;
         if torque.abs() > limit + 1e-9 {
             return None;
         }
-        Some(torque * speed + self.loss(torque, speed)?)
+        Some(torque * speed + self.loss(speed, torque)?)
     }
 }
 
@@ -135,7 +136,7 @@ mod tests {
             let tl = m.max_torque(w).unwrap();
             for j in 1..=50 {
                 let t = tl * j as f64 / 50.0;
-                best = best.max(t * w / m.electric_power(t, w).unwrap());
+                best = best.max(t * w / m.electric_power(w, t).unwrap());
             }
         }
         assert!(
@@ -150,13 +151,13 @@ mod tests {
         assert!((m.max_torque(300.0).unwrap() - 330.0).abs() < 1e-9);
         assert!((m.max_torque(1000.0).unwrap() - 173.0).abs() < 1e-9);
         assert!(m.max_torque(1600.0).is_none());
-        assert!(m.electric_power(331.0, 100.0).is_none());
+        assert!(m.electric_power(100.0, 331.0).is_none());
     }
 
     #[test]
     fn generating_returns_less_than_shaft_power() {
         let m = machine();
-        let p = m.electric_power(-100.0, 400.0).unwrap();
+        let p = m.electric_power(400.0, -100.0).unwrap();
         assert!(p < 0.0 && -p < 100.0 * 400.0);
     }
 

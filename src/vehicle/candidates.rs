@@ -240,7 +240,7 @@ impl Genset {
                 let t_gen = -t_e * d.generator_gear_efficiency / d.generator_ratio;
                 let w_gen = w_e * d.generator_ratio;
                 let (Some((h2, nox)), Some(p_gen)) =
-                    (e.operate(w_e, t_e), p.machine.electric_power(t_gen, w_gen))
+                    (e.operate(w_e, t_e), p.machine.electric_power(w_gen, t_gen))
                 else {
                     continue;
                 };
@@ -276,7 +276,7 @@ impl Builder<'_> {
     fn motor(&self, t_w: f64, w_m: f64) -> Option<(f64, f64)> {
         let d = &self.p.driveline;
         let t_m = input_torque(t_w, d.motor_total_ratio(), d.motor_total_efficiency());
-        self.p.machine.electric_power(t_m, w_m).map(|pw| (t_m, pw))
+        self.p.machine.electric_power(w_m, t_m).map(|pw| (t_m, pw))
     }
 
     /// Mode 3: engine off. Traction from the motor alone; braking recovers
@@ -376,7 +376,7 @@ impl Builder<'_> {
                             input_torque(t_gs, d.generator_ratio, d.generator_gear_efficiency);
                         let t_cw = output_torque(t_e + t_gs, ratio, eff);
                         let (t_m, p_m) = self.motor(s.t_req - t_cw, w_m)?;
-                        let p_g = self.p.machine.electric_power(t_g, w_g)?;
+                        let p_g = self.p.machine.electric_power(w_g, t_g)?;
                         Some((p_m + p_g, t_m, t_g, t_e))
                     })
                     .min_by(|a, b| a.0.total_cmp(&b.0))
