@@ -10,6 +10,34 @@ use crate::vehicle::candidates::CandidateSet;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+/// The first rung of the λ_N ladder is λ_ref / this (λ_ref = H2★/NOx★, g H2 per g NOx).
+pub const LADDER_START_DIVISOR: f64 = 64.0;
+/// Rungs of the first λ_N ladder.
+pub const LADDER_RUNGS: i32 = 8;
+/// Ratio of neighbouring rungs of the λ_N ladder (and of its extension).
+pub const LADDER_STEP: f64 = 4.0;
+/// The ladder is not extended beyond this λ_N, g H2 per g NOx.
+pub const LADDER_CAP: f64 = 1e12;
+/// NOx★ below this, g, is taken as this in λ_ref = H2★/NOx★.
+pub const NOX_FLOOR_G: f64 = 1e-12;
+/// Two weights closer than this ratio bracket a NOx jump that no weight
+/// between them resolves (the front has a gap there).
+pub const WEIGHT_RATIO_RESOLVED: f64 = 1.001;
+
+/// λ_ref = H2/NOx, g H2 per g NOx: the weight at which NOx is priced like H2
+/// at that operating point (NOx floored at [`NOX_FLOOR_G`]).
+pub fn reference_weight(h2_g: f64, nox_g: f64) -> f64 {
+    h2_g / nox_g.max(NOX_FLOOR_G)
+}
+
+/// The first λ_N ladder of a front: λ_ref/64 · 4^j, j = 0 … 7.
+pub fn first_ladder(lambda_ref: f64) -> Vec<f64> {
+    let lo = lambda_ref / LADDER_START_DIVISOR;
+    (0..LADDER_RUNGS)
+        .map(|j| lo * LADDER_STEP.powi(j))
+        .collect()
+}
+
 /// Settings of the weight sweep.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -107,20 +135,20 @@ impl SweepInput<'_> {
     }
 }
 
-/// Computes the front: λ_N = 0, a ×4 ladder around λ_ref = H2★/NOx★ until
+/// Computes the front: λ_N = 0, a ×4 ladder ([`first_ladder`]) from λ_ref = H2★/NOx★ until
 /// NOx stops falling, log-spaced fill points up to `min_points`, then S▲
 /// and the points near NOx₀ for S⁻⁻ ([`refine_at_nox`]).
 pub fn compute_front(input: &SweepInput, s: &SweepSettings) -> Result<Front, OcpError> {
     let star = input.solve(0.0)?;
-    let lambda_ref = star.h2_g / star.nox_g.max(1e-12);
+    let lambda_ref = reference_weight(star.h2_g, star.nox_g);
     let mut points = vec![star];
     let mut hi = lambda_ref;
-    let mut lo = lambda_ref / 64.0;
-    let ladder: Vec<f64> = (0..8).map(|j| lo * 4f64.powi(j)).collect();
+    let ladder = first_ladder(lambda_ref);
+    let mut lo = ladder[0];
     points.extend(input.solve_all(&ladder)?);
-    while !nox_flat(&points, s.nox_flat_tolerance) && hi < 1e12 {
-        hi = points.last().map(|p| p.weight).unwrap_or(hi) * 4.0;
-        points.extend(input.solve_all(&[hi, hi * 4.0])?);
+    while !nox_flat(&points, s.nox_flat_tolerance) && hi < LADDER_CAP {
+        hi = points.last().map(|p| p.weight).unwrap_or(hi) * LADDER_STEP;
+        points.extend(input.solve_all(&[hi, hi * LADDER_STEP])?);
     }
     hi = points.last().map(|p| p.weight).unwrap_or(hi);
     lo = lo.min(hi);
@@ -183,10 +211,14 @@ pub fn refine_at_nox(
             break;
         };
         let (a, b) = (pts[i - 1].weight, pts[i].weight);
-        if a > 0.0 && b / a < 1.001 {
+        if a > 0.0 && b / a < WEIGHT_RATIO_RESOLVED {
             break;
         }
-        let w = if a > 0.0 { (a * b).sqrt() } else { b / 4.0 };
+        let w = if a > 0.0 {
+            (a * b).sqrt()
+        } else {
+            b / LADDER_STEP
+        };
         front.insert(input.solve(w)?);
         added += 1;
     }
@@ -450,6 +482,15 @@ mod tests {
         assert!(rows[1].pareto && !rows[2].pareto);
         let e = parse_front_csv("weight,h2_g\nx,1\n").unwrap_err();
         assert!(e.contains("line"), "{e}");
+    }
+
+    #[test]
+    fn the_first_ladder_has_eight_rungs_four_apart_from_a_64th_of_the_reference() {
+        let l = first_ladder(reference_weight(128.0, 0.5));
+        assert_eq!(l.len(), 8);
+        assert!((l[0] - 4.0).abs() < 1e-12);
+        assert!((l[7] - 4.0 * 4f64.powi(7)).abs() < 1e-6);
+        assert!((reference_weight(1.0, 0.0) - 1e12).abs() < 1.0);
     }
 
     #[test]

@@ -8,6 +8,7 @@ use h2hev::cycle::standard::standard_cycles;
 use h2hev::evaluate::{candidates, evaluate_arch, Settings};
 use h2hev::mission::Mission;
 use h2hev::ocp::solve_weights;
+use h2hev::pareto::{first_ladder, reference_weight};
 use h2hev::simulate::simulate_base;
 use h2hev::vehicle::{Arch, VehicleParams};
 use serde::Serialize;
@@ -84,15 +85,14 @@ pub fn run(a: BenchArgs) -> Result<ExitCode> {
     let mission = Mission::from_cycle(&cycle, &settings.grade())?;
     let base = simulate_base(&params, &mission)?;
     let set = candidates(&params, &mission, Arch::Mixed, &settings.candidates)?;
-    let weight = base.h2_g / base.nox_g.max(1e-12);
+    let weight = reference_weight(base.h2_g, base.nox_g);
     let dp = |weights: &[f64]| -> Result<u64> {
         let points = solve_weights(&set, &params.battery, mission.dt_s, &settings.dp, weights)?;
         Ok(points.iter().map(|q| q.transitions).sum())
     };
     let (solve_wall_s, transitions) = timed(repeat, || dp(&[weight]))?;
-    // The front's first ladder: 8 weights ×4 apart from λ_ref/64, cut
-    // into one contiguous family per thread.
-    let ladder: Vec<f64> = (0..8).map(|j| weight / 64.0 * 4f64.powi(j)).collect();
+    // The front's first ladder, cut into one contiguous family per thread.
+    let ladder = first_ladder(weight);
     let family = &ladder[..ladder.len().div_ceil(rayon::current_num_threads())];
     let (family_wall_s, family_transitions) = timed(repeat, || dp(family))?;
     let mut front_s = Vec::new();
