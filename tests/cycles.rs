@@ -102,6 +102,43 @@ fn mountain_pass_climbs_and_descends_1295_m() {
     assert!((f.max_grade_pct - 10.0).abs() < 0.01 && f.stops == 1);
 }
 
+#[test]
+fn cycles_standard_writes_the_six_committed_files() {
+    let d = tempfile::tempdir().unwrap();
+    Command::cargo_bin("h2hev")
+        .unwrap()
+        .args(["cycles", "standard", "--out"])
+        .arg(d.path())
+        .assert()
+        .success();
+    let committed = Path::new(env!("CARGO_MANIFEST_DIR")).join("cycles");
+    for c in standard_cycles().unwrap() {
+        let name = format!("{}.csv", c.name);
+        let written = std::fs::read(d.path().join(&name)).unwrap();
+        assert_eq!(
+            written,
+            std::fs::read(committed.join(&name)).unwrap(),
+            "{name}"
+        );
+    }
+    let names: Vec<String> = standard_cycles()
+        .unwrap()
+        .into_iter()
+        .map(|c| c.name)
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "wltc_class3b",
+            "highway",
+            "mountain",
+            "mountain_climb",
+            "real_driving",
+            "real_driving_motorway"
+        ]
+    );
+}
+
 /// Names of the rules a cycle does not meet.
 fn unmet(c: &Cycle) -> Vec<&'static str> {
     let r = RdeCheck::of_cycle(c).unwrap();

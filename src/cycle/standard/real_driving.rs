@@ -54,6 +54,24 @@ impl Drive {
         };
         Cycle::from_reader(file, text.as_bytes())
     }
+
+    /// Speed (m/s) and altitude (m) of the recording.
+    fn recording(self) -> Result<(Vec<f64>, Vec<f64>), CycleError> {
+        let c = self.load()?;
+        match c.altitude_m {
+            Some(z) => Ok((c.speed_mps, z)),
+            None => Err(CycleError::MissingColumn {
+                at: Location {
+                    source_name: c.name,
+                    line: None,
+                    sample: 0,
+                },
+                what: "altitude",
+                accepted: vec!["altitude_m"],
+                found: vec!["time_s".into(), "speed_kmh".into()],
+            }),
+        }
+    }
 }
 
 /// A piece of a recording: samples `first..=last` (1 Hz, so also seconds).
@@ -93,15 +111,15 @@ const fn piece(drive: Drive, first: usize, last: usize) -> Piece {
 /// of the distance; GPS speed, GPS altitude (marked as recorded, so the grade
 /// step despikes it).
 pub fn real_driving() -> Result<Cycle, CycleError> {
-    let (d98, d13) = (Drive::Trip34698.load()?, Drive::Trip34713.load()?);
+    let (d98, d13) = (Drive::Trip34698.recording()?, Drive::Trip34713.recording()?);
     let (mut speed, mut altitude) = (Vec::new(), Vec::new());
     for p in &PIECES {
-        let c = if p.drive == Drive::Trip34698 {
+        let (v, z) = if p.drive == Drive::Trip34698 {
             &d98
         } else {
             &d13
         };
-        append_piece(c, p, &mut speed, &mut altitude)?;
+        append_piece((v, z), p, &mut speed, &mut altitude)?;
     }
     let time = (0..speed.len()).map(|k| k as f64).collect();
     let pieces: Vec<String> = PIECES
@@ -126,13 +144,12 @@ pub fn real_driving() -> Result<Cycle, CycleError> {
 /// sample, after checking that its first sample drives the speed the previous
 /// piece ended with, and with its altitude shifted to continue the previous one.
 fn append_piece(
-    c: &Cycle,
+    (v, z): (&[f64], &[f64]),
     p: &Piece,
     speed: &mut Vec<f64>,
     altitude: &mut Vec<f64>,
 ) -> Result<(), CycleError> {
-    let z = c.altitude_m.as_ref().expect("the recordings have altitude");
-    let (v_first, z_first) = (c.speed_mps[p.first], z[p.first]);
+    let (v_first, z_first) = (v[p.first], z[p.first]);
     let (skip, offset) = match (speed.last(), altitude.last()) {
         (Some(&v_end), Some(&z_end)) => {
             if ((v_first - v_end) * 3.6).abs() > JOIN_TOLERANCE_KMH {
@@ -152,7 +169,7 @@ fn append_piece(
         }
         _ => (0, 0.0),
     };
-    speed.extend_from_slice(&c.speed_mps[p.first + skip..=p.last]);
+    speed.extend_from_slice(&v[p.first + skip..=p.last]);
     altitude.extend(z[p.first + skip..=p.last].iter().map(|zi| zi + offset));
     Ok(())
 }
@@ -208,10 +225,11 @@ mod tests {
 
     #[test]
     fn a_join_at_unequal_speeds_is_refused_with_the_piece_named() {
-        let d = Drive::Trip34713.load().unwrap();
+        let (dv, dz) = Drive::Trip34713.recording().unwrap();
+        let d = (dv.as_slice(), dz.as_slice());
         let (mut v, mut z) = (Vec::new(), Vec::new());
-        append_piece(&d, &piece(Drive::Trip34713, 0, 100), &mut v, &mut z).unwrap();
-        let err = append_piece(&d, &piece(Drive::Trip34713, 2000, 2100), &mut v, &mut z)
+        append_piece(d, &piece(Drive::Trip34713, 0, 100), &mut v, &mut z).unwrap();
+        let err = append_piece(d, &piece(Drive::Trip34713, 2000, 2100), &mut v, &mut z)
             .unwrap_err()
             .to_string();
         assert!(
