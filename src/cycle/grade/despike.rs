@@ -20,11 +20,14 @@
 //!    z'_{j+1} = z'_j + q'_j·w_j (z'_{j+1} − z'_j = z_{j+1} − z_j at standstill).
 //!
 //! A plateau loses both edges and so the whole offset; a dip likewise. Steps
-//! deviating less than q_min from their surroundings are never touched, so a
-//! road whose grade changes by less than 15 % between neighbouring steps — a
-//! straight or piecewise-linear synthetic road, a SUMO network's smoothed
-//! heights — keeps its altitude exactly. Where an edge is only partly replaced
-//! the altitude after it keeps a constant offset (it does not affect the grade).
+//! deviating less than q_min from the median slope around them are never
+//! touched, so a road whose slope stays within 15 % of its local median (a
+//! straight road, a crest or valley between two grades, a short ramp on the
+//! flat) keeps its altitude exactly. Short steep ramps right after a descent,
+//! as SUMO's Monaco network has, do deviate by more; the grade step therefore
+//! applies this filter to recorded altitude only. Where an edge is only partly
+//! replaced, the altitude after it keeps a constant offset (the grade does not
+//! change).
 
 /// Half-length H of the distance window of the reference slope, m (longer
 /// than twice the longest artefact seen in the recordings, about 250 m).
