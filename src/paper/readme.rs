@@ -332,8 +332,10 @@ pub fn render_readme(study: &PaperStudy, command: &str, t: &ReportTables) -> Str
          - The cycles are built to the paper's descriptions, not copies of its cycles: the \
          urban cycle is a generated Monaco mission picked by the rule above (the paper's \
          route is not published; the distribution over every admissible mission is above), \
-         the real-driving cycle is a different recorded drive, and the mountain and highway \
-         cycles are synthetic. ΔH2 depends on how much the base vehicle wastes on the cycle, \
+         the real-driving cycle is composed of eight recorded pieces of two real drives in \
+         RDE order (urban, rural, motorway; 34 min, 8 of the 10 RDE trip rules), the \
+         mountain cycle is a synthetic pass (the climb of over 1 270 m and the descent of \
+         the same road) and the highway cycle is synthetic. ΔH2 depends on how much the base vehicle wastes on the cycle, \
          so it is the KPI most sensitive to the cycle.\n\
          - KPIs at S▲ and S■ sit at the steep, low-NOx end of the front, where the DP grids \
          matter most; the grid above was chosen by a convergence study on WLTC.\n"
