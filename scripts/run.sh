@@ -13,7 +13,8 @@
 #   results/monaco-200/stats.md      statistics only
 #   results/monaco-200/plots/        KPI histograms and ΔH2 against mission features (SVG)
 #   results/monaco-200/timing.txt    wall time of every step
-#   results/paper/                   `h2hev paper`: README.md with tables and plots
+#   results/paper/                   `h2hev paper`: README.md with tables and plots, before → after
+#                                    against results/paper-landed (the report before calibration step 4)
 #
 # Knobs (environment variables):
 #   MISSIONS=200       missions to generate
@@ -83,7 +84,7 @@ step "tables and plots"
 done_step "tables and plots"
 
 step "the paper's study (h2hev paper)"
-"$bin" paper --out results/paper
+"$bin" paper --out results/paper --before results/paper-landed
 done_step "paper"
 
 total=$(echo "$(date +%s.%N) - $t_start" | bc)
