@@ -22,10 +22,10 @@
 
 use super::error::DpError;
 use super::forward::{self, End, ForwardPass, Pick, Termination};
-use super::grid::StateGrid;
+use super::grid::{StateGrid, ON_POINT_TOL};
 use super::kernel::min_over_candidates;
 use super::problem::{Problem, Stage, Transition};
-use super::row::{Boundary, Row, ON_POINT};
+use super::row::{Boundary, Row};
 use super::scan::best_in_row;
 use super::solver::Solution;
 
@@ -38,8 +38,8 @@ fn stage_interval<S: Stage>(stage: &S, grid: &StateGrid, next: &Boundary) -> Opt
     let down = |x: f64| stage.reach(x, false);
     let reaches_up = |x: f64| up(x).is_some_and(|v| v >= next.lo);
     let reaches_down = |x: f64| down(x).is_some_and(|v| v <= next.hi);
-    // The grid bounds hold to within rounding (ON_POINT of a cell).
-    let tol = ON_POINT * grid.step();
+    // The grid bounds hold to within rounding (ON_POINT_TOL of a cell).
+    let tol = ON_POINT_TOL * grid.step();
     let (lo, hi) = (grid.lo() - tol, grid.hi() + tol);
     let x_l = if reaches_up(lo) {
         lo

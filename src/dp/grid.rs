@@ -3,8 +3,11 @@
 use super::error::DpError;
 
 /// Fraction of a grid interval within which a state counts as sitting on a
-/// grid point (used by [`StateGrid::interp`] next to infinite values).
-pub const ON_POINT_TOL: f64 = 1e-12;
+/// grid point, so that rounding never turns an exact landing next to an
+/// infeasible point into +∞: [`StateGrid::interp`] next to infinite values,
+/// and the cost-to-go rows of the boundary-line method (which also take the
+/// grid bounds to hold within this share of a cell).
+pub const ON_POINT_TOL: f64 = 1e-9;
 
 /// A one-dimensional, uniformly spaced state grid `x_0 < x_1 < ... < x_{n-1}`.
 ///
@@ -154,8 +157,8 @@ impl StateGrid {
     /// - Inside an interval `[x_i, x_{i+1}]` at fraction `t`:
     ///   `v_i + t·(v_{i+1} − v_i)` when both ends are finite.
     /// - If an end is infinite the result is `+∞`, except when `x` sits on a
-    ///   grid point with a finite value: `t ≤ 1e-12` gives `v_i`,
-    ///   `t ≥ 1 − 1e-12` gives `v_{i+1}` (tolerance [`ON_POINT_TOL`] relative
+    ///   grid point with a finite value: `t ≤ 1e-9` gives `v_i`,
+    ///   `t ≥ 1 − 1e-9` gives `v_{i+1}` (tolerance [`ON_POINT_TOL`] relative
     ///   to the interval width).
     #[inline]
     pub fn interp(&self, values: &[f64], x: f64) -> f64 {

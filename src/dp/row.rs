@@ -1,12 +1,7 @@
 //! A cost-to-go row Ĩ[J_k+1] with its feasible interval, and its
 //! interpolation at a batch of next states (the backward pass's hot loop).
 
-use super::grid::StateGrid;
-
-/// A next state within this share of a cell from a grid point takes that
-/// point's value (so rounding never turns an exact landing next to an
-/// infeasible point into +∞).
-pub(super) const ON_POINT: f64 = 1e-9;
+use super::grid::{StateGrid, ON_POINT_TOL};
 
 /// The feasible interval of one stage and the cost-to-go on its ends.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -92,7 +87,7 @@ impl Row {
     }
 
     /// Ĩ[J](x): +∞ outside [x_l, x_h], else linear interpolation of the
-    /// adjusted row (a landing on a grid point, within [`ON_POINT`], takes its value).
+    /// adjusted row (a landing on a grid point, within [`ON_POINT_TOL`], takes its value).
     #[inline(always)]
     pub(super) fn interp(&self, x: f64) -> f64 {
         let b = &self.bound;
@@ -101,9 +96,9 @@ impl Row {
         let i = (u as usize).min(self.last);
         let t = (u - i as f64).min(1.0);
         let (j0, j1) = (self.values[i], self.values[i + 1]);
-        let v = if t <= ON_POINT {
+        let v = if t <= ON_POINT_TOL {
             j0
-        } else if t >= 1.0 - ON_POINT {
+        } else if t >= 1.0 - ON_POINT_TOL {
             j1
         } else {
             j0 + t * (j1 - j0)
@@ -244,9 +239,9 @@ fn interpolate_run(row: &Row, base: usize, xn: &[f64], g: impl Fn(usize) -> f64,
         let x = xn[m];
         let t = (x - lo) * inv - (base_f + m as f64);
         let (j0, j1) = (vals[m], vals[m + 1]);
-        let v = if t <= ON_POINT {
+        let v = if t <= ON_POINT_TOL {
             j0
-        } else if t >= 1.0 - ON_POINT {
+        } else if t >= 1.0 - ON_POINT_TOL {
             j1
         } else {
             j0 + t * (j1 - j0)
