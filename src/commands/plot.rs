@@ -5,9 +5,8 @@ use super::{load_mission, load_params, settings_from};
 use crate::cli::PlotCommand;
 use anyhow::{Context, Result};
 use h2hev::evaluate::{candidates, evaluate_arch};
-use h2hev::report::plots::{
-    engine_map_svg, engine_points, histogram_svg, scatter_svg, tradeoff_svg, FrontSeries, PointSet,
-};
+use h2hev::report::engine_map::{engine_map_svg, engine_points, PointSet};
+use h2hev::report::plots::{histogram_svg, scatter_svg, tradeoff_svg, FrontSeries};
 use h2hev::simulate::simulate_base;
 use h2hev::study::{front_file_name, read_rows, StudyDir, StudyRow};
 use h2hev::vehicle::Arch;

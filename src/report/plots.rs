@@ -1,13 +1,13 @@
 //! SVG plots (plotters): the normalised H2–NOx trade-off of the
-//! architectures with the base point (1, 1), KPI histograms, KPIs against
-//! mission features, and engine operating points on the NOx map.
+//! architectures with the base point (1, 1), KPI histograms and KPIs
+//! against mission features; the scaffolding every chart shares (canvas,
+//! chart, axes, legend, ticks), also used by [`super::engine_map`].
 
-use crate::components::Engine;
 use crate::ocp::OperatingPoint;
 use crate::pareto::{pareto_points, parse_front_csv, Front, FrontRow};
-use crate::vehicle::candidates::CandidateSet;
 use crate::vehicle::Arch;
-use plotters::chart::MeshStyle;
+use plotters::chart::{ChartContext, MeshStyle};
+use plotters::coord::ranged1d::AsRangedCoord;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::full_palette;
@@ -29,17 +29,17 @@ pub enum PlotError {
     Data(String),
 }
 
-type DrawResult<T = ()> = Result<T, Box<dyn std::error::Error>>;
+pub(super) type DrawResult<T = ()> = Result<T, Box<dyn std::error::Error>>;
 
-fn finish(path: &Path, r: DrawResult) -> Result<(), PlotError> {
+pub(super) fn finish(path: &Path, r: DrawResult) -> Result<(), PlotError> {
     r.map_err(|e| PlotError::Draw {
         path: path.display().to_string(),
         reason: e.to_string(),
     })
 }
 
-const SIZE: (u32, u32) = (960, 680);
-const FONT: &str = "sans-serif";
+pub(super) const SIZE: (u32, u32) = (960, 680);
+pub(super) const FONT: &str = "sans-serif";
 
 /// Line colour of an architecture (stable across plots).
 pub fn arch_color(arch: Arch) -> RGBColor {
@@ -163,7 +163,7 @@ fn lin_range(values: impl Iterator<Item = f64>, must: &[f64], pad: f64) -> (f64,
     (lo - d, hi + d)
 }
 
-fn fmt_tick(x: f64) -> String {
+pub(super) fn fmt_tick(x: f64) -> String {
     let a = x.abs();
     if a == 0.0 {
         "0".into()
@@ -194,8 +194,7 @@ pub fn tradeoff_svg(path: &Path, title: &str, series: &[FrontSeries]) -> Result<
 }
 
 fn draw_tradeoff(path: &Path, title: &str, series: &[FrontSeries]) -> DrawResult {
-    let root = SVGBackend::new(path, SIZE).into_drawing_area();
-    root.fill(&WHITE)?;
+    let root = canvas(path)?;
     let xs = series
         .iter()
         .flat_map(|s| s.pareto.iter().chain(&s.dominated).map(|p| p.0));
@@ -204,12 +203,7 @@ fn draw_tradeoff(path: &Path, title: &str, series: &[FrontSeries]) -> DrawResult
         .iter()
         .flat_map(|s| s.pareto.iter().chain(&s.dominated).map(|p| p.1));
     let (y0, y1) = lin_range(ys, &[1.0], 0.06);
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, (FONT, 24))
-        .margin(18)
-        .x_label_area_size(55)
-        .y_label_area_size(75)
-        .build_cartesian_2d((x0..x1).log_scale(), y0..y1)?;
+    let mut chart = house_chart(&root, (title, 24), 75, (x0..x1).log_scale(), y0..y1)?;
     house_mesh(
         chart
             .configure_mesh()
@@ -282,9 +276,41 @@ fn draw_tradeoff(path: &Path, title: &str, series: &[FrontSeries]) -> DrawResult
     Ok(())
 }
 
+/// A white canvas of the house size, drawn into the SVG file `path`.
+pub(super) fn canvas(path: &Path) -> DrawResult<DrawingArea<SVGBackend<'_>, Shift>> {
+    let root = SVGBackend::new(path, SIZE).into_drawing_area();
+    root.fill(&WHITE)?;
+    Ok(root)
+}
+
+/// A chart on an SVG canvas with the axes `X` × `Y`.
+pub(super) type HouseChart<'c, 'b, X, Y> = ChartContext<
+    'c,
+    SVGBackend<'b>,
+    Cartesian2d<<X as AsRangedCoord>::CoordDescType, <Y as AsRangedCoord>::CoordDescType>,
+>;
+
+/// The chart of every figure on `area`: the caption (text, font size), the
+/// house margin and x label area, a y label area of `y_label_px`, and the
+/// axes `x` × `y`.
+pub(super) fn house_chart<'b, 'c, X: AsRangedCoord, Y: AsRangedCoord>(
+    area: &DrawingArea<SVGBackend<'b>, Shift>,
+    (title, caption_px): (&str, u32),
+    y_label_px: u32,
+    x: X,
+    y: Y,
+) -> DrawResult<HouseChart<'c, 'b, X, Y>> {
+    Ok(ChartBuilder::on(area)
+        .caption(title, (FONT, caption_px))
+        .margin(18)
+        .x_label_area_size(55)
+        .y_label_area_size(y_label_px)
+        .build_cartesian_2d(x, y)?)
+}
+
 /// The axes of every chart: fonts, no minor grid, a light major grid
 /// (`bold` its opacity).
-fn house_mesh<'m, 'a, 'b, X: Ranged, Y: Ranged>(
+pub(super) fn house_mesh<'m, 'a, 'b, X: Ranged, Y: Ranged>(
     mesh: &'m mut MeshStyle<'a, 'b, X, Y, SVGBackend<'a>>,
     bold: f64,
 ) -> &'m mut MeshStyle<'a, 'b, X, Y, SVGBackend<'a>> {
@@ -295,7 +321,7 @@ fn house_mesh<'m, 'a, 'b, X: Ranged, Y: Ranged>(
 }
 
 /// The legend of every chart: upper right, on a translucent white box.
-fn draw_legend<'a, CT: CoordTranslate>(
+pub(super) fn draw_legend<'a, CT: CoordTranslate>(
     chart: &mut ChartContext<'a, SVGBackend<'a>, CT>,
     background: f64,
 ) -> DrawResult {
@@ -356,14 +382,8 @@ fn draw_histogram(
         })
         .collect();
     let ymax = counts.iter().flatten().copied().max().unwrap_or(1).max(1) as u32;
-    let root = SVGBackend::new(path, SIZE).into_drawing_area();
-    root.fill(&WHITE)?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, (FONT, 24))
-        .margin(18)
-        .x_label_area_size(55)
-        .y_label_area_size(70)
-        .build_cartesian_2d(lo..hi, 0u32..(ymax + ymax / 5 + 1))?;
+    let root = canvas(path)?;
+    let mut chart = house_chart(&root, (title, 24), 70, lo..hi, 0u32..(ymax + ymax / 5 + 1))?;
     house_mesh(
         chart
             .configure_mesh()
@@ -436,14 +456,8 @@ fn draw_scatter(
         &[0.0],
         0.08,
     );
-    let root = SVGBackend::new(path, SIZE).into_drawing_area();
-    root.fill(&WHITE)?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, (FONT, 24))
-        .margin(18)
-        .x_label_area_size(55)
-        .y_label_area_size(75)
-        .build_cartesian_2d(x0..x1, y0..y1)?;
+    let root = canvas(path)?;
+    let mut chart = house_chart(&root, (title, 24), 75, x0..x1, y0..y1)?;
     house_mesh(
         chart
             .configure_mesh()
@@ -464,227 +478,5 @@ fn draw_scatter(
     }
     draw_legend(&mut chart, 0.9)?;
     root.present()?;
-    Ok(())
-}
-
-/// A perceptually uniform colour scale (viridis anchors, linear between them), t in [0, 1].
-pub fn viridis(t: f64) -> RGBColor {
-    const A: [(u8, u8, u8); 9] = [
-        (68, 1, 84),
-        (71, 44, 122),
-        (59, 82, 139),
-        (44, 114, 142),
-        (33, 145, 140),
-        (39, 173, 129),
-        (94, 201, 98),
-        (170, 220, 50),
-        (253, 231, 37),
-    ];
-    let x = t.clamp(0.0, 1.0) * (A.len() - 1) as f64;
-    let i = (x.floor() as usize).min(A.len() - 2);
-    let f = x - i as f64;
-    let mix = |a: u8, b: u8| (f64::from(a) + f * (f64::from(b) - f64::from(a))).round() as u8;
-    let (a, b) = (A[i], A[i + 1]);
-    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
-}
-
-/// Engine speed and torque of the stages where the chosen candidates run
-/// the engine (from [`crate::ocp::OperatingPoint::choices`]).
-pub fn engine_points(set: &CandidateSet, choices: &[usize]) -> Vec<(f64, f64)> {
-    choices
-        .iter()
-        .filter_map(|&i| set.controls.get(i))
-        .filter(|c| c.engine_torque_nm > 0.0 && c.engine_speed_radps > 0.0)
-        .map(|c| {
-            (
-                f64::from(c.engine_speed_radps),
-                f64::from(c.engine_torque_nm),
-            )
-        })
-        .collect()
-}
-
-/// One set of engine operating points with its label and marker.
-#[derive(Clone, Debug)]
-pub struct PointSet {
-    /// Legend label.
-    pub label: String,
-    /// (ω_e rad/s, T_e Nm) per engine-on stage.
-    pub points: Vec<(f64, f64)>,
-    /// Triangles instead of circles.
-    pub triangles: bool,
-}
-
-/// Engine operating points on the NOx map: colour map of log ṁ_NOx over
-/// engine speed × torque below the full-load curve T_max(ω), the ultra-lean
-/// iso-line T_iso(ω), and the point sets.
-pub fn engine_map_svg(
-    path: &Path,
-    engine: &Engine,
-    title: &str,
-    sets: &[PointSet],
-) -> Result<(), PlotError> {
-    finish(path, draw_engine_map(path, engine, title, sets))
-}
-
-fn draw_engine_map(path: &Path, engine: &Engine, title: &str, sets: &[PointSet]) -> DrawResult {
-    let (w0, w1) = (engine.speed_min_radps, engine.speed_max_radps);
-    let (nw, nt) = (90usize, 70usize);
-    let t_peak = (0..=200)
-        .filter_map(|i| engine.max_torque(w0 + (w1 - w0) * i as f64 / 200.0))
-        .fold(0.0, f64::max);
-    let t1 = t_peak * 1.32; // headroom for the legend above full load
-                            // NOx rates in mg/s on cell centres below full load.
-    let mut cells = Vec::with_capacity(nw * nt);
-    let (dw, dtq) = ((w1 - w0) / nw as f64, t1 / nt as f64);
-    for i in 0..nw {
-        let w = w0 + (i as f64 + 0.5) * dw;
-        let tmax = engine.max_torque(w).unwrap_or(0.0);
-        for j in 0..nt {
-            let t = (j as f64 + 0.5) * dtq;
-            if t > tmax {
-                continue;
-            }
-            if let Some(n) = engine.nox_rate_gps(w, t) {
-                cells.push((i, j, (n * 1e3).max(1e-12)));
-            }
-        }
-    }
-    let hi = cells.iter().map(|c| c.2).fold(1e-9, f64::max);
-    let lo = hi * 1e-4;
-    let frac =
-        |v: f64| ((v.max(lo).log10() - lo.log10()) / (hi.log10() - lo.log10())).clamp(0.0, 1.0);
-
-    let root = SVGBackend::new(path, SIZE).into_drawing_area();
-    root.fill(&WHITE)?;
-    let (main, bar) = root.split_horizontally(SIZE.0 - 130);
-    let mut chart = ChartBuilder::on(&main)
-        .caption(title, (FONT, 22))
-        .margin(18)
-        .x_label_area_size(55)
-        .y_label_area_size(70)
-        .build_cartesian_2d(w0..w1, 0.0..t1)?;
-    house_mesh(
-        chart
-            .configure_mesh()
-            .x_desc("engine speed ω_e (rad/s)")
-            .y_desc("engine torque T_e (Nm)")
-            .x_label_formatter(&|x| format!("{x:.0}"))
-            .y_label_formatter(&|y| format!("{y:.0}")),
-        0.0,
-    )
-    .draw()?;
-    chart.draw_series(cells.iter().map(|&(i, j, v)| {
-        let x = w0 + i as f64 * dw;
-        let y = j as f64 * dtq;
-        let c: RGBColor = viridis(frac(v));
-        Rectangle::new([(x, y), (x + dw, y + dtq)], c.filled())
-    }))?;
-    let curve = |f: &dyn Fn(f64) -> Option<f64>| -> Vec<(f64, f64)> {
-        (0..=300)
-            .filter_map(|i| {
-                let w = w0 + (w1 - w0) * i as f64 / 300.0;
-                f(w).map(|t| (w, t))
-            })
-            .collect()
-    };
-    chart
-        .draw_series(LineSeries::new(
-            curve(&|w| engine.max_torque(w)),
-            BLACK.stroke_width(3),
-        ))?
-        .label("full load T_max(ω_e)")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], BLACK.stroke_width(3)));
-    chart
-        .draw_series(DashedLineSeries::new(
-            curve(&|w| {
-                let t = engine.iso_torque(w);
-                t.is_finite().then_some(t)
-            }),
-            8,
-            5,
-            WHITE.stroke_width(2),
-        ))?
-        .label("ultra-lean limit T_iso(ω_e)")
-        .legend(|(x, y)| {
-            PathElement::new(
-                vec![(x, y), (x + 22, y)],
-                full_palette::GREY_600.stroke_width(2),
-            )
-        });
-    for s in sets {
-        let mut pts: Vec<(i64, i64)> = s
-            .points
-            .iter()
-            .map(|p| ((p.0 * 2.0).round() as i64, (p.1 * 2.0).round() as i64))
-            .collect();
-        pts.sort_unstable();
-        pts.dedup();
-        let pts: Vec<(f64, f64)> = pts
-            .iter()
-            .map(|p| (p.0 as f64 / 2.0, p.1 as f64 / 2.0))
-            .collect();
-        let label = format!("{} ({} engine-on s)", s.label, s.points.len());
-        if s.triangles {
-            let c = full_palette::PINK_A200;
-            chart.draw_series(
-                pts.iter()
-                    .map(|&p| TriangleMarker::new(p, 8, BLACK.filled())),
-            )?;
-            chart
-                .draw_series(pts.iter().map(|&p| TriangleMarker::new(p, 6, c.filled())))?
-                .label(label)
-                .legend(move |(x, y)| {
-                    EmptyElement::at((x + 11, y))
-                        + TriangleMarker::new((0, 0), 8, BLACK.filled())
-                        + TriangleMarker::new((0, 0), 6, c.filled())
-                });
-        } else {
-            let c = WHITE;
-            chart.draw_series(pts.iter().map(|&p| Circle::new(p, 4, c.filled())))?;
-            chart
-                .draw_series(
-                    pts.iter()
-                        .map(|&p| Circle::new(p, 4, BLACK.stroke_width(1))),
-                )?
-                .label(label)
-                .legend(move |(x, y)| {
-                    EmptyElement::at((x + 11, y))
-                        + Circle::new((0, 0), 5, WHITE.filled())
-                        + Circle::new((0, 0), 5, BLACK.stroke_width(1))
-                });
-        }
-    }
-    draw_legend(&mut chart, 0.92)?;
-    draw_colour_bar(&bar, lo, hi)?;
-    root.present()?;
-    Ok(())
-}
-
-fn draw_colour_bar(area: &DrawingArea<SVGBackend, Shift>, lo: f64, hi: f64) -> DrawResult {
-    let mut bar = ChartBuilder::on(area)
-        .margin_top(60)
-        .margin_bottom(73)
-        .margin_right(10)
-        .y_label_area_size(78)
-        .build_cartesian_2d(0.0..1.0, (lo..hi).log_scale())?;
-    bar.configure_mesh()
-        .disable_x_mesh()
-        .disable_x_axis()
-        .y_desc("ṁ_NOx (mg/s, log scale)")
-        .y_label_formatter(&|y| fmt_tick(*y))
-        .label_style((FONT, 14))
-        .axis_desc_style((FONT, 16))
-        .light_line_style(WHITE.mix(0.0))
-        .bold_line_style(WHITE.mix(0.0))
-        .draw()?;
-    let n = 100;
-    let r = hi / lo;
-    bar.draw_series((0..n).map(|k| {
-        let a = lo * r.powf(k as f64 / n as f64);
-        let b = lo * r.powf((k + 1) as f64 / n as f64);
-        let c: RGBColor = viridis((k as f64 + 0.5) / n as f64);
-        Rectangle::new([(0.0, a), (1.0, b)], c.filled())
-    }))?;
     Ok(())
 }
