@@ -11,12 +11,10 @@
 
 pub mod rde;
 
+use crate::components::Road;
+use crate::cycle::{count_stops, STANDSTILL_MPS};
 use crate::cycle::{Cycle, CycleError, GradeOptions, GradeProfile};
-use crate::vehicle::Road;
 use serde::Serialize;
-
-/// Speed below which the vehicle counts as standing, m/s.
-pub const STANDSTILL_MPS: f64 = 0.1;
 
 /// Kinematics of one stage.
 #[derive(Clone, Copy, Debug, Serialize)]
@@ -204,14 +202,6 @@ impl Features {
             motorway_share: share(90.0, f64::INFINITY),
         }
     }
-}
-
-/// Number of transitions from v ≥ 0.1 m/s to v < 0.1 m/s.
-pub fn count_stops(speed_mps: &[f64]) -> usize {
-    speed_mps
-        .windows(2)
-        .filter(|w| w[0] >= STANDSTILL_MPS && w[1] < STANDSTILL_MPS)
-        .count()
 }
 
 /// Positive elevation gain: Σ max(0, z_k+1 − z_k) of the despiked altitude,

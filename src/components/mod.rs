@@ -1,15 +1,17 @@
-//! Powertrain components: plain serde parameter structs with small, pure
-//! methods (MODEL.md §3–6).
+//! Powertrain components and the road load: plain serde parameter structs
+//! with small, pure methods (MODEL.md §2–6).
 
 pub mod battery;
 pub mod driveline;
 pub mod engine;
 pub mod machine;
+pub mod road;
 
 pub use battery::Battery;
 pub use driveline::Driveline;
 pub use engine::Engine;
 pub use machine::Machine;
+pub use road::Road;
 
 /// A component parameter outside its physical range.
 #[derive(Debug, thiserror::Error)]

@@ -24,8 +24,8 @@ use std::path::{Path, PathBuf};
 use super::error::CycleError;
 use super::index::{index_csv, IndexRow, INDEX_FILE};
 use super::pyfmt::fixed;
+use super::stops::count_stops;
 use super::Cycle;
-use crate::mission::count_stops;
 
 /// Header of a generated cycle file.
 pub const CYCLE_HEADER: &str = "time_s,speed_mps,altitude_m,distance_m";

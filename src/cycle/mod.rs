@@ -15,6 +15,7 @@ pub mod index;
 mod pyfmt;
 mod resample;
 pub mod standard;
+mod stops;
 mod units;
 pub mod validate;
 
@@ -22,6 +23,7 @@ pub use error::{CycleError, Location};
 pub use grade::{cumulative_distance_m, GradeOptions, GradeProfile};
 pub use index::{IndexError, IndexRow, INDEX_FILE};
 pub use standard::{standard_cycles, write_standard_cycles};
+pub use stops::{count_stops, STANDSTILL_MPS};
 pub use units::{SpeedUnit, MAX_ACCEL_MPS2, MAX_SPEED_KMH, MIN_SAMPLES};
 pub use validate::ProfileKind;
 

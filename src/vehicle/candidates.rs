@@ -26,7 +26,8 @@
 use super::architecture::{Arch, Mode};
 use super::params::VehicleParams;
 use crate::components::driveline::{input_torque, output_torque};
-use crate::mission::{Mission, STANDSTILL_MPS};
+use crate::cycle::STANDSTILL_MPS;
+use crate::mission::Mission;
 use serde::{Deserialize, Serialize};
 
 /// Resolution of the control discretisation.

@@ -5,6 +5,7 @@ pub mod candidates;
 pub mod convention;
 pub mod params;
 
+pub use crate::components::Road;
 pub use architecture::Arch;
 pub use convention::Convention;
-pub use params::{Masses, Road, VehicleParams};
+pub use params::{Masses, VehicleParams};
