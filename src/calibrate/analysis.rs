@@ -6,10 +6,12 @@
 //! S_ij = (y_j(x + h·e_i) − y_j(x − h·e_i)) / (x_i⁺ − x_i⁻), reported as the
 //! change of y_j over 10 % of parameter i's range.
 //!
-//! Two targets conflict when no feasible evaluation of the search met both,
-//! or when, at the best point, their descent directions d_j = −r_j·∇r_j
-//! (r_j = (y_j − t_j)/tol_j, ∇ over the unit cube) point against each other
-//! (cos(d_j, d_k) < 0) while neither is met.
+//! Two targets conflict when feasible evaluations of the search met each of
+//! them but none met both, or when, at the best point, their descent
+//! directions d_j = −r_j·∇r_j (r_j = (y_j − t_j)/tol_j, ∇ over the unit
+//! cube) point against each other (cos(d_j, d_k) < 0) while neither is met.
+//! A target that no feasible evaluation met is out of reach within the
+//! bounds and constraints ([`unreachable`]).
 
 use super::log::{Entry, Phase};
 use super::point::PointResult;
@@ -24,21 +26,32 @@ pub struct Sensitivity {
 }
 
 impl Sensitivity {
-    /// From the evaluated neighbours `(x⁻, x⁺)` of each parameter.
-    pub fn from_pairs(spec: &CalibrationSpec, pairs: &[(PointResult, PointResult)]) -> Self {
+    /// From the evaluated neighbours `(x⁻, x⁺)` of each parameter and the
+    /// centre `x` on the same grid: central differences where both
+    /// neighbours are feasible, one-sided (against the centre) where only
+    /// one is (the best point often sits on a constraint).
+    pub fn from_pairs(
+        spec: &CalibrationSpec,
+        centre: &PointResult,
+        pairs: &[(PointResult, PointResult)],
+    ) -> Self {
         let per_tenth = pairs
             .iter()
             .zip(&spec.parameters)
             .enumerate()
             .map(|(i, ((lo, hi), p))| {
-                let dx = hi.x[i] - lo.x[i];
+                let (a, b) = match (lo.feasible, hi.feasible) {
+                    (true, true) => (Some(lo), Some(hi)),
+                    (true, false) => (Some(lo), Some(centre)),
+                    (false, true) => (Some(centre), Some(hi)),
+                    (false, false) => (None, None),
+                };
                 (0..spec.targets.len())
-                    .map(|j| {
-                        if lo.feasible && hi.feasible && dx > 0.0 {
-                            (hi.y[j] - lo.y[j]) / dx * 0.1 * (p.max - p.min)
-                        } else {
-                            f64::NAN
+                    .map(|j| match (a, b) {
+                        (Some(a), Some(b)) if b.x[i] > a.x[i] && centre.feasible => {
+                            (b.y[j] - a.y[j]) / (b.x[i] - a.x[i]) * 0.1 * (p.max - p.min)
                         }
+                        _ => f64::NAN,
                     })
                     .collect()
             })
@@ -118,7 +131,8 @@ pub fn conflicts(
             } else {
                 cosine(&descent(a), &descent(b))
             };
-            if both == 0 || cos < 0.0 {
+            let never_together = met_a > 0 && met_b > 0 && both == 0;
+            if never_together || cos < 0.0 {
                 out.push(Conflict {
                     pair: (a, b),
                     met: (met_a, met_b, both),
@@ -129,6 +143,49 @@ pub fn conflicts(
         }
     }
     out
+}
+
+/// A target that no feasible search evaluation met.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Unreachable {
+    /// Index of the target.
+    pub target: usize,
+    /// The smallest |r|/tol over the search, and its evaluation index.
+    pub closest: (f64, usize),
+}
+
+/// The targets out of reach of the search.
+pub fn unreachable(spec: &CalibrationSpec, entries: &[Entry]) -> Vec<Unreachable> {
+    let feasible: Vec<(usize, &PointResult)> = entries
+        .iter()
+        .enumerate()
+        .filter(|(_, e)| e.phase == Phase::Search && e.point.feasible)
+        .map(|(i, e)| (i, &e.point))
+        .collect();
+    (0..spec.targets.len())
+        .filter(|&j| !feasible.iter().any(|(_, p)| p.met(spec, j)))
+        .map(|j| Unreachable {
+            target: j,
+            closest: feasible
+                .iter()
+                .map(|(i, p)| (p.scaled_residuals(spec)[j].abs(), *i))
+                .min_by(|a, b| a.0.total_cmp(&b.0))
+                .unwrap_or((f64::NAN, 0)),
+        })
+        .collect()
+}
+
+/// The constraints the point sits on: within 1 % of the bound's magnitude.
+pub fn active_constraints(spec: &CalibrationSpec, p: &PointResult) -> Vec<String> {
+    spec.constraints
+        .iter()
+        .zip(&p.c)
+        .filter(|(k, v)| {
+            let near = |b: Option<f64>| b.is_some_and(|b| (*v - b).abs() <= 0.01 * b.abs().max(1e-9));
+            near(k.min) || near(k.max)
+        })
+        .map(|(k, v)| format!("{} = {}", k.quantity.name(), super::num(*v)))
+        .collect()
 }
 
 /// The `k` best distinct feasible search points, best first.

@@ -123,6 +123,34 @@ pub fn conflict_table(spec: &CalibrationSpec, res: &CalibrationResult) -> Table 
     }
 }
 
+/// The targets out of reach.
+pub fn unreachable_table(spec: &CalibrationSpec, res: &CalibrationResult) -> Table {
+    let columns = ["target", "paper", "tol", "closest |ours − paper|/tol", "at eval"]
+        .iter()
+        .enumerate()
+        .map(|(i, n)| col(n, i >= 1))
+        .collect();
+    let rows = res
+        .unreachable
+        .iter()
+        .map(|u| {
+            let t = &spec.targets[u.target];
+            vec![
+                Cell::Text(t.kpi.to_string()),
+                Cell::Text(num(t.value)),
+                Cell::Text(num(t.tol)),
+                Cell::Text(num(u.closest.0)),
+                Cell::Int(u.closest.1),
+            ]
+        })
+        .collect();
+    Table {
+        caption: "Targets that no feasible evaluation of the search met".into(),
+        columns,
+        rows,
+    }
+}
+
 fn readme(
     spec: &CalibrationSpec,
     res: &CalibrationResult,
@@ -155,6 +183,15 @@ fn readme(
         num(res.start.cost),
         spec.targets.len()
     );
+    let _ = writeln!(
+        s,
+        "Constraints the best point sits on: {}.\n",
+        if res.active.is_empty() {
+            "none".to_string()
+        } else {
+            res.active.join(", ")
+        }
+    );
     for (title, table) in tables {
         let _ = writeln!(s, "## {title}\n\n{}", table.render(Format::Markdown));
     }
@@ -179,6 +216,7 @@ pub fn write_files(
     let residuals = residual_table(spec, res);
     let sens = sensitivity_table(spec, res);
     let conf = conflict_table(spec, res);
+    let unreach = unreachable_table(spec, res);
     let mut files = Vec::new();
     let mut put = |name: &str, text: String| -> Result<(), CalibrateError> {
         let p = out.join(name);
@@ -200,9 +238,11 @@ pub fn write_files(
     put("residuals.csv", residuals.render(Format::Csv))?;
     put("sensitivity.csv", sens.render(Format::Csv))?;
     put("conflicts.csv", conf.render(Format::Csv))?;
+    put("unreachable.csv", unreach.render(Format::Csv))?;
     let tables = [
         ("Residuals", &residuals),
         ("Sensitivities (change per 10 % of the range)", &sens),
+        ("Targets out of reach", &unreach),
         ("Conflicting targets", &conf),
     ];
     put("README.md", readme(spec, res, command, &tables))?;

@@ -1,6 +1,9 @@
 //! The calibration run: search, re-check, sensitivities, conflicts, files.
 
-use super::analysis::{best_search_points, conflicts, neighbours, Conflict, Sensitivity};
+use super::analysis::{
+    active_constraints, best_search_points, conflicts, neighbours, unreachable, Conflict,
+    Sensitivity, Unreachable,
+};
 use super::apply::{apply, base_values};
 use super::log::{EvalLog, Phase};
 use super::point::{Evaluator, PointResult};
@@ -42,6 +45,10 @@ pub struct CalibrationResult {
     pub sensitivity: Sensitivity,
     /// Conflicting targets.
     pub conflicts: Vec<Conflict>,
+    /// Targets no feasible evaluation met.
+    pub unreachable: Vec<Unreachable>,
+    /// Constraints the best point sits on.
+    pub active: Vec<String>,
     /// Evaluations per phase in the log (search, re-check, sensitivity).
     pub evaluations: (usize, usize, usize),
     /// Wall time of this invocation, s.
@@ -147,9 +154,12 @@ pub fn calibrate(
         .chunks(2)
         .map(|c| (c[0].clone(), c[1].clone()))
         .collect();
-    let sensitivity = Sensitivity::from_pairs(spec, &pairs);
+    let centre = problem.point(&best.x)?;
+    let sensitivity = Sensitivity::from_pairs(spec, &centre, &pairs);
     let entries = log.entries();
     let conflicts = conflicts(spec, &entries, &best, &sensitivity);
+    let unreachable = unreachable(spec, &entries);
+    let active = active_constraints(spec, &best);
     Ok(CalibrationResult {
         stop,
         start,
@@ -158,6 +168,8 @@ pub fn calibrate(
         rechecked: checked,
         sensitivity,
         conflicts,
+        unreachable,
+        active,
         evaluations: (
             log.count(Phase::Search),
             log.count(Phase::Recheck),
