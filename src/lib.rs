@@ -15,6 +15,7 @@ pub mod fsutil;
 pub mod kpi;
 pub mod maps;
 pub mod mission;
+pub mod numfmt;
 pub mod ocp;
 pub mod paper;
 pub mod pareto;

@@ -12,11 +12,15 @@ use std::io::Read;
 use std::path::Path;
 
 use super::error::{CycleError, Location};
-use super::units::SpeedUnit;
+use super::text;
+use super::units::{SpeedUnit, MAX_COLUMNS, MAX_METADATA, MAX_SAMPLES};
 use super::validate::{self, Columns, ProfileKind};
 use super::Cycle;
 
 const TIME: &str = "time_s";
+/// Starts of column names (lower case) that look like a road profile; one of
+/// them in a file without `altitude_m` or `grade_pct` is an error, not a flat road.
+const PROFILE_LIKE: [&str; 6] = ["alt", "elevation", "height", "grade", "slope", "gradient"];
 
 /// Column indices resolved from the header.
 struct Header {
@@ -47,16 +51,12 @@ impl Cycle {
     }
 
     /// Reads and validates a cycle CSV from `reader`. `source_name` appears in
-    /// every error message; its file stem becomes the cycle name.
-    pub fn from_reader<R: Read>(source_name: &str, mut reader: R) -> Result<Cycle, CycleError> {
-        let mut text = String::new();
-        reader
-            .read_to_string(&mut text)
-            .map_err(|cause| CycleError::Io {
-                path: source_name.to_string(),
-                cause,
-            })?;
-        parse(source_name, &text)
+    /// every error message; its file stem becomes the cycle name. At most
+    /// [`MAX_FILE_BYTES`](super::units::MAX_FILE_BYTES) are read, so memory
+    /// stays bounded whatever the input.
+    pub fn from_reader<R: Read>(source_name: &str, reader: R) -> Result<Cycle, CycleError> {
+        let bytes = text::read_limited(source_name, reader)?;
+        parse(source_name, text::decode(source_name, &bytes)?)
     }
 
     /// Writes the cycle as CSV (see [`Cycle::to_csv_string`]).
@@ -113,14 +113,10 @@ fn parse(source_name: &str, text: &str) -> Result<Cycle, CycleError> {
         speed: Vec::new(),
         profile: Vec::new(),
     };
-    for (index, line) in text.lines().enumerate() {
+    for (index, line) in text::lines(text).enumerate() {
         let line_no = index + 1;
         let trimmed = line.trim();
         if trimmed.is_empty() {
-            continue;
-        }
-        if let Some(comment) = trimmed.strip_prefix('#') {
-            metadata.extend(parse_metadata(comment));
             continue;
         }
         let at = Location {
@@ -128,6 +124,13 @@ fn parse(source_name: &str, text: &str) -> Result<Cycle, CycleError> {
             line: Some(line_no),
             sample: raw.lines.len(),
         };
+        if let Some(comment) = trimmed.strip_prefix('#') {
+            metadata.extend(parse_metadata(comment));
+            if metadata.len() > MAX_METADATA {
+                return Err(CycleError::TooManyMetadata { at });
+            }
+            continue;
+        }
         match &header {
             None => header = Some(parse_header(at, trimmed)?),
             Some(h) => parse_row(h, at, trimmed, &mut raw)?,
@@ -147,6 +150,21 @@ fn parse_metadata(comment: &str) -> Option<(String, String)> {
         return None;
     }
     Some((key.to_string(), value.trim().to_string()))
+}
+
+/// Number of fields of one line (commas outside double quotes, plus one),
+/// counted without allocating.
+fn count_fields(line: &str) -> usize {
+    let mut quoted = false;
+    1 + line
+        .chars()
+        .filter(|&c| {
+            if c == '"' {
+                quoted = !quoted;
+            }
+            c == ',' && !quoted
+        })
+        .count()
 }
 
 /// Splits one line into fields, honouring double quotes.
@@ -171,6 +189,10 @@ fn split_fields(line: &str) -> Vec<String> {
 }
 
 fn parse_header(at: Location, line: &str) -> Result<Header, CycleError> {
+    let found = count_fields(line);
+    if found > MAX_COLUMNS {
+        return Err(CycleError::TooManyColumns { at, found });
+    }
     let names = split_fields(line);
     let time = find_one(&at, &names, &[TIME])?;
     let speed_units = [SpeedUnit::MetresPerSecond, SpeedUnit::KilometresPerHour];
@@ -186,6 +208,9 @@ fn parse_header(at: Location, line: &str) -> Result<Header, CycleError> {
     let time = time.ok_or_else(|| missing("time", vec![TIME]))?.0;
     let speed =
         speed.ok_or_else(|| missing("speed", speed_units.map(SpeedUnit::column).to_vec()))?;
+    if profile.is_none() {
+        check_no_unread_profile(&at, &names)?;
+    }
     Ok(Header {
         line: at.line.unwrap_or(0),
         time,
@@ -193,6 +218,21 @@ fn parse_header(at: Location, line: &str) -> Result<Header, CycleError> {
         profile: profile.map(|(col, k)| (col, profile_kinds[k])),
         names,
     })
+}
+
+/// Refuses a column that looks like a road profile (see [`PROFILE_LIKE`]).
+fn check_no_unread_profile(at: &Location, names: &[String]) -> Result<(), CycleError> {
+    let looks_like_profile = |name: &&String| {
+        let lower = name.to_ascii_lowercase();
+        PROFILE_LIKE.iter().any(|p| lower.starts_with(p))
+    };
+    match names.iter().find(looks_like_profile) {
+        Some(name) => Err(CycleError::UnreadProfile {
+            at: at.clone(),
+            name: name.clone(),
+        }),
+        None => Ok(()),
+    }
 }
 
 /// Finds at most one of `accepted` in `names`: `(column index, index in accepted)`.
@@ -217,14 +257,18 @@ fn find_one(
 }
 
 fn parse_row(h: &Header, at: Location, line: &str, raw: &mut RawColumns) -> Result<(), CycleError> {
-    let fields = split_fields(line);
-    if fields.len() != h.names.len() {
+    if raw.lines.len() >= MAX_SAMPLES {
+        return Err(CycleError::TooManySamples { at });
+    }
+    let found = count_fields(line);
+    if found != h.names.len() {
         return Err(CycleError::FieldCount {
             at,
             expected: h.names.len(),
-            found: fields.len(),
+            found,
         });
     }
+    let fields = split_fields(line);
     let number = |col: usize, name| parse_number(&at, name, &fields[col]);
     raw.time_s.push(number(h.time, TIME)?);
     raw.speed.push(number(h.speed.0, h.speed.1.column())?);
@@ -263,6 +307,7 @@ fn build(
         sample: i,
     };
     validate::validate(&cols, &at)?;
+    validate::check_distance(&cols, &at)?;
     let speed_mps = match unit {
         SpeedUnit::MetresPerSecond => raw.speed,
         SpeedUnit::KilometresPerHour => raw.speed.iter().map(|v| v / 3.6).collect(),
@@ -319,11 +364,11 @@ mod tests {
     #[test]
     fn reads_metadata_units_profile_and_ignores_extra_columns() {
         let text = "# source: test\n# plain comment\n\ntime_s,speed_kmh,note,altitude_m\n\
-                    0,0,\"a, b\",100\n1,3.6,x,101.5\n";
+                    0,0,\"a, b\",100\n1,18,x,101.5\n";
         let c = read(text).unwrap();
         assert_eq!(c.name, "x");
         assert_eq!(c.metadata, vec![("source".into(), "test".into())]);
-        assert!((c.speed_mps[1] - 1.0).abs() < 1e-12);
+        assert!((c.speed_mps[1] - 5.0).abs() < 1e-12);
         assert!((c.altitude_m.as_ref().unwrap()[1] - 101.5).abs() < 1e-12);
         assert!(c.grade_pct.is_none());
     }
@@ -458,7 +503,7 @@ mod tests {
         let c = Cycle::new(
             "rt",
             vec![0.0, 0.5, 1.7],
-            vec![0.0, 1.0 / 3.0, 2.0 / 7.0],
+            vec![1.0, 4.0 / 3.0, 9.0 / 7.0],
             None,
             Some(vec![0.1, -2.5, 1e-7]),
         )
@@ -476,25 +521,30 @@ mod tests {
     fn valid_cycle() -> impl Strategy<Value = Cycle> {
         let steps = prop::collection::vec((0.05f64..5.0, -5.9f64..5.9, -100f64..3000.0), 1..60);
         let meta = prop::collection::vec(("[a-z_]{1,8}", "[A-Za-z0-9 ,._/-]{0,20}"), 0..4);
-        (0.0f64..100.0, steps, 0u8..3, meta).prop_map(|(t0, steps, profile, meta)| {
-            let (mut t, mut v, mut z) = (vec![t0], vec![0.0], vec![500.0]);
-            for (dt, a, alt) in steps {
-                t.push(t[t.len() - 1] + dt);
-                v.push((v[v.len() - 1] + a * dt).clamp(0.0, 69.0));
-                z.push(alt);
-            }
-            let (alt, grade) = match profile {
-                0 => (None, None),
-                1 => (Some(z), None),
-                _ => (None, Some(z.iter().map(|x| x / 100.0).collect())),
-            };
-            let mut c = Cycle::new("p", t, v, alt, grade).unwrap();
-            c.metadata = meta
-                .into_iter()
-                .map(|(k, v)| (k, v.trim().to_string()))
-                .collect();
-            c
-        })
+        let start = (0.0f64..100.0, 0.0f64..40.0);
+        (start, steps, 0u8..3, meta)
+            .prop_map(|((t0, v0), steps, profile, meta)| {
+                let (mut t, mut v, mut z) = (vec![t0], vec![v0], vec![500.0]);
+                for (dt, a, alt) in steps {
+                    t.push(t[t.len() - 1] + dt);
+                    v.push((v[v.len() - 1] + a * dt).clamp(0.0, 69.0));
+                    z.push(alt);
+                }
+                let (alt, grade) = match profile {
+                    0 => (None, None),
+                    1 => (Some(z), None),
+                    _ => (None, Some(z.iter().map(|x| x / 100.0).collect())),
+                };
+                let mut c = Cycle::new("p", t, v, alt, grade).unwrap();
+                c.metadata = meta
+                    .into_iter()
+                    .map(|(k, v)| (k, v.trim().to_string()))
+                    .collect();
+                c
+            })
+            .prop_filter("a file must cover a distance", |c| {
+                c.distance_m() >= super::super::units::MIN_DISTANCE_M
+            })
     }
 
     proptest! {

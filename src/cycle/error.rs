@@ -6,7 +6,11 @@
 
 use std::fmt;
 
-use super::units::{SpeedUnit, MAX_ACCEL_MPS2};
+use super::units::{
+    SpeedUnit, MAX_ACCEL_MPS2, MAX_COLUMNS, MAX_DURATION_S, MAX_FILE_BYTES, MAX_METADATA,
+    MAX_SAMPLES, MAX_TIME_STEP_S, MIN_DISTANCE_M,
+};
+use crate::numfmt::Num;
 
 /// Where a problem was found.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -39,6 +43,63 @@ pub enum CycleError {
         path: String,
         /// Underlying I/O error.
         cause: std::io::Error,
+    },
+    /// The file is larger than a cycle file can be.
+    #[error(
+        "{source_name}: the file has more than {} bytes; expected a cycle file of at most \
+         {} MiB (about a million samples)",
+        MAX_FILE_BYTES,
+        MAX_FILE_BYTES >> 20
+    )]
+    TooLarge {
+        /// File (or stream) name.
+        source_name: String,
+    },
+    /// The file is not UTF-8 text.
+    #[error(
+        "{source_name} line {line}, byte {column} of the line (byte offset {offset} of the \
+         file): 0x{byte:02x} is not valid UTF-8; expected UTF-8 text"
+    )]
+    NotUtf8 {
+        /// File (or stream) name.
+        source_name: String,
+        /// 1-based line of the bad byte.
+        line: usize,
+        /// 1-based byte position in that line.
+        column: usize,
+        /// 0-based byte offset in the file.
+        offset: usize,
+        /// The first byte that is not UTF-8.
+        byte: u8,
+    },
+    /// The header has more columns than a cycle file can have.
+    #[error("{at}: found {found} columns; expected at most {}", MAX_COLUMNS)]
+    TooManyColumns {
+        /// Location of the header.
+        at: Location,
+        /// Number of columns found.
+        found: usize,
+    },
+    /// More metadata lines than a cycle file can have.
+    #[error(
+        "{at}: more than {} `# key: value` metadata lines; expected at most that many",
+        MAX_METADATA
+    )]
+    TooManyMetadata {
+        /// Location of the first line over the limit.
+        at: Location,
+    },
+    /// A column looks like a road profile under a name that is not read
+    /// (`altitude`, `elevation_ft`, `slope`, ...), which would make the road flat.
+    #[error(
+        "{at}: column `{name}` looks like a road profile but is not read; expected \
+         `altitude_m` (m) or `grade_pct` (%): rename it (or drop it for a flat road)"
+    )]
+    UnreadProfile {
+        /// Location of the header.
+        at: Location,
+        /// The column name.
+        name: String,
     },
     /// The input holds no header line.
     #[error("{source_name}: no header line found; expected a header such as `time_s,speed_kmh`")]
@@ -93,7 +154,7 @@ pub enum CycleError {
         text: String,
     },
     /// A number is out of range or not finite.
-    #[error("{at}, column {column}: value {value} {problem}; expected {expected}")]
+    #[error("{at}, column {column}: value {} {problem}; expected {expected}", Num(*.value))]
     InvalidValue {
         /// Location of the value.
         at: Location,
@@ -118,6 +179,62 @@ pub enum CycleError {
         time_s: f64,
         /// Time of the previous sample in s.
         previous_s: f64,
+    },
+    /// Two consecutive samples are too far apart in time.
+    #[error(
+        "{at}, column time_s: time jumps from {} s to {} s, a gap of {} s; expected steps \
+         of at most {} s (shorter gaps are interpolated linearly; split the recording at \
+         longer ones)",
+        Num(*.time_prev_s),
+        Num(*.time_s),
+        Num(.time_s - .time_prev_s),
+        MAX_TIME_STEP_S
+    )]
+    TimeStep {
+        /// Location of the second sample.
+        at: Location,
+        /// Time of the first sample in s.
+        time_prev_s: f64,
+        /// Time of the second sample in s.
+        time_s: f64,
+    },
+    /// The cycle lasts longer than a mission can.
+    #[error(
+        "{at}, column time_s: value {} s is {} s after the first sample; expected a cycle \
+         of at most {} s (24 h)",
+        Num(*.time_s),
+        Num(*.duration_s),
+        MAX_DURATION_S
+    )]
+    TooLong {
+        /// Location of the first sample past the limit.
+        at: Location,
+        /// Its time in s.
+        time_s: f64,
+        /// Its time after the first sample, s.
+        duration_s: f64,
+    },
+    /// More samples than a cycle can have.
+    #[error("{at}: more than {} samples; expected at most that many", MAX_SAMPLES)]
+    TooManySamples {
+        /// Location of the first sample over the limit.
+        at: Location,
+    },
+    /// The vehicle (almost) does not move.
+    #[error(
+        "{at} (last sample): the cycle covers {} m in {} s (a parked vehicle); expected \
+         at least {} m, without which fuel per km and savings are undefined",
+        Num(*.distance_m),
+        Num(*.duration_s),
+        MIN_DISTANCE_M
+    )]
+    NoDistance {
+        /// Location of the last sample.
+        at: Location,
+        /// Trapezoid distance, m.
+        distance_m: f64,
+        /// Duration, s.
+        duration_s: f64,
     },
     /// Two consecutive samples imply an impossible acceleration.
     #[error(

@@ -12,10 +12,13 @@ mod error;
 pub mod generated;
 mod grade;
 pub mod index;
+#[cfg(test)]
+mod limits_tests;
 mod pyfmt;
 mod resample;
 pub mod standard;
 mod stops;
+mod text;
 mod units;
 pub mod validate;
 
@@ -24,7 +27,11 @@ pub use grade::{cumulative_distance_m, GradeOptions, GradeProfile};
 pub use index::{IndexError, IndexRow, INDEX_FILE};
 pub use standard::{standard_cycles, write_standard_cycles};
 pub use stops::{count_stops, STANDSTILL_MPS};
-pub use units::{SpeedUnit, MAX_ACCEL_MPS2, MAX_SPEED_KMH, MIN_SAMPLES};
+pub use units::{
+    SpeedUnit, ALTITUDE_RANGE_M, MAX_ABS_GRADE_PCT, MAX_ABS_TIME_S, MAX_ACCEL_MPS2, MAX_COLUMNS,
+    MAX_DURATION_S, MAX_FILE_BYTES, MAX_METADATA, MAX_SAMPLES, MAX_SPEED_KMH, MAX_TIME_STEP_S,
+    MIN_DISTANCE_M, MIN_SAMPLES,
+};
 pub use validate::ProfileKind;
 
 use validate::Columns;

@@ -1,6 +1,7 @@
 //! Resampling onto a 1 Hz grid.
 
-use super::{Cycle, CycleError};
+use super::units::MAX_DURATION_S;
+use super::{Cycle, CycleError, Location};
 
 /// Tolerance when deciding whether the last whole second is inside the cycle.
 const GRID_EPS_S: f64 = 1e-9;
@@ -13,15 +14,34 @@ impl Cycle {
     /// Returns an unchanged copy when the cycle is already at t_i = i.
     /// Name and metadata are kept.
     ///
+    /// Gaps between samples (at most [`MAX_TIME_STEP_S`](super::MAX_TIME_STEP_S)
+    /// in a valid cycle) are bridged by the same straight lines, so the
+    /// vehicle drives through a gap at the interpolated speed.
+    ///
     /// The result is valid whenever the input is: interpolated speeds stay in
     /// range and the 1 s mean acceleration is a mean of the input accelerations.
-    /// It fails only if the cycle is shorter than 1 s (fewer than 2 samples).
+    /// It fails if the cycle is shorter than 1 s (fewer than 2 samples), and,
+    /// before allocating the grid, if its time span is not within
+    /// [`MAX_DURATION_S`] (possible only for a cycle whose public columns were
+    /// changed after validation).
     pub fn resample_1hz(&self) -> Result<Cycle, CycleError> {
         if self.time_s.iter().enumerate().all(|(i, &t)| t == i as f64) {
             return Ok(self.clone());
         }
         let t0 = self.time_s[0];
-        let steps = (self.duration_s() + GRID_EPS_S).floor() as usize;
+        let duration_s = self.duration_s();
+        if duration_s.is_nan() || duration_s > MAX_DURATION_S {
+            return Err(CycleError::TooLong {
+                at: Location {
+                    source_name: self.name.clone(),
+                    line: None,
+                    sample: self.len() - 1,
+                },
+                time_s: self.time_s[self.len() - 1],
+                duration_s,
+            });
+        }
+        let steps = (duration_s + GRID_EPS_S).floor() as usize;
         let grid: Vec<f64> = (0..=steps).map(|k| t0 + k as f64).collect();
         let on_grid = |y: &Vec<f64>| interpolate(&self.time_s, y, &grid);
         let time_s = (0..=steps).map(|k| k as f64).collect();
@@ -104,6 +124,17 @@ mod tests {
         assert_eq!(c.resample_1hz().unwrap(), c);
         let short = Cycle::new("r", vec![0.0, 0.5], vec![0.0, 1.0], None, None).unwrap();
         assert!(short.resample_1hz().is_err());
+    }
+
+    #[test]
+    fn a_span_beyond_a_day_is_refused_before_allocating() {
+        let mut c = Cycle::new("r", vec![0.0, 1.0], vec![1.0, 1.0], None, None).unwrap();
+        c.time_s[1] = 1e12;
+        let e = c.resample_1hz().unwrap_err().to_string();
+        assert!(
+            e.contains("cycle r sample 1") && e.contains("86400 s"),
+            "{e}"
+        );
     }
 
     #[test]

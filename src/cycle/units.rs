@@ -7,6 +7,32 @@ pub const MAX_SPEED_KMH: f64 = 250.0;
 pub const MAX_ACCEL_MPS2: f64 = 6.0;
 /// Smallest number of samples of a cycle.
 pub const MIN_SAMPLES: usize = 2;
+/// Largest number of samples of a cycle (10 Hz over a day is 864 000).
+pub const MAX_SAMPLES: usize = 1_000_000;
+/// Largest step t_i − t_{i−1} between consecutive samples, s. Shorter gaps
+/// are bridged by linear interpolation of every column onto the 1 Hz grid
+/// (the acceleration limit holds for the gap's mean); longer ones are
+/// refused, since nobody knows how the vehicle drove through them.
+pub const MAX_TIME_STEP_S: f64 = 60.0;
+/// Longest mission t_last − t_first, s (24 h).
+pub const MAX_DURATION_S: f64 = 86_400.0;
+/// Largest |time| of a sample, s (about 317 years: Unix times in seconds
+/// fit, and steps of a millisecond are still resolved in `f64`).
+pub const MAX_ABS_TIME_S: f64 = 1e10;
+/// Accepted altitudes, m: the lowest road (Dead Sea shore, −430 m) and the
+/// highest (about 5 800 m) lie well inside.
+pub const ALTITUDE_RANGE_M: (f64, f64) = (-1000.0, 9000.0);
+/// Largest |grade| in percent (a 45° slope; the steepest streets are about 35 %).
+pub const MAX_ABS_GRADE_PCT: f64 = 100.0;
+/// Least distance a cycle must cover, m: without distance, fuel per km and
+/// savings against the base vehicle are undefined.
+pub const MIN_DISTANCE_M: f64 = 1.0;
+/// Largest cycle file, bytes (64 MiB: a million samples of four columns).
+pub const MAX_FILE_BYTES: u64 = 64 << 20;
+/// Largest number of columns of a cycle file.
+pub const MAX_COLUMNS: usize = 1024;
+/// Largest number of `# key: value` metadata lines of a cycle file.
+pub const MAX_METADATA: usize = 10_000;
 
 /// Unit of a speed column.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

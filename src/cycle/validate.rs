@@ -1,13 +1,25 @@
 //! Validation of cycle columns.
 //!
-//! A valid cycle has at least [`MIN_SAMPLES`] samples, strictly increasing finite
-//! time, finite speed in [0, [`MAX_SPEED_KMH`]] km/h, finite altitude or grade, and
-//! between consecutive samples |a| = |v_i − v_{i−1}| / (t_i − t_{i−1}) ≤
-//! [`MAX_ACCEL_MPS2`]. Checks run sample by sample, so the first error in file
-//! order is the one reported. Values in messages are in the column's own unit.
+//! A valid cycle has [`MIN_SAMPLES`] to [`MAX_SAMPLES`] samples; strictly
+//! increasing time with |t| ≤ [`MAX_ABS_TIME_S`], steps t_i − t_{i−1} ≤
+//! [`MAX_TIME_STEP_S`] and t_last − t_first ≤ [`MAX_DURATION_S`]; speed in
+//! [0, [`MAX_SPEED_KMH`]] km/h; altitude in [`ALTITUDE_RANGE_M`] or
+//! |grade| ≤ [`MAX_ABS_GRADE_PCT`] %; between consecutive samples
+//! |a| = |v_i − v_{i−1}| / (t_i − t_{i−1}) ≤ [`MAX_ACCEL_MPS2`]. NaN and
+//! infinities are refused everywhere. Checks run sample by sample, so the
+//! first error in file order is the one reported. Values in messages are in
+//! the column's own unit.
+//!
+//! A cycle read from a file must also cover a trapezoid distance of at least
+//! [`MIN_DISTANCE_M`] ([`check_distance`]): a parked vehicle is no mission.
+//! Cycles built in memory may stand still (pieces of trips, tests); an
+//! evaluation refuses them where the base vehicle burns no fuel.
 
 use super::error::{CycleError, Location};
-use super::units::{SpeedUnit, MAX_ACCEL_MPS2, MAX_SPEED_KMH, MIN_SAMPLES};
+use super::units::{
+    SpeedUnit, ALTITUDE_RANGE_M, MAX_ABS_GRADE_PCT, MAX_ABS_TIME_S, MAX_ACCEL_MPS2, MAX_DURATION_S,
+    MAX_SAMPLES, MAX_SPEED_KMH, MAX_TIME_STEP_S, MIN_DISTANCE_M, MIN_SAMPLES,
+};
 
 /// Slack on the range limits so values written at a limit read back as valid.
 const SLACK: f64 = 1e-9;
@@ -43,6 +55,11 @@ pub(crate) struct Columns<'a> {
 /// end it must still return a sensible location, used for "too few samples").
 pub(crate) fn validate(cols: &Columns, at: &dyn Fn(usize) -> Location) -> Result<(), CycleError> {
     let n = cols.time_s.len();
+    if n > MAX_SAMPLES {
+        return Err(CycleError::TooManySamples {
+            at: at(MAX_SAMPLES),
+        });
+    }
     for i in 0..n {
         check_time(cols.time_s, i, at)?;
         check_speed(cols, i, at)?;
@@ -57,6 +74,28 @@ pub(crate) fn validate(cols: &Columns, at: &dyn Fn(usize) -> Location) -> Result
         });
     }
     Ok(())
+}
+
+/// Refuses a cycle whose trapezoid distance
+/// s = Σ_i ½ (v_i + v_{i−1}) (t_i − t_{i−1}) is below [`MIN_DISTANCE_M`]
+/// (`cols` must have passed [`validate`]).
+pub(crate) fn check_distance(
+    cols: &Columns,
+    at: &dyn Fn(usize) -> Location,
+) -> Result<(), CycleError> {
+    let (t, v) = (cols.time_s, cols.speed);
+    let distance_m: f64 = (1..t.len())
+        .map(|i| 0.5 * (v[i] + v[i - 1]) * (t[i] - t[i - 1]))
+        .sum::<f64>()
+        * cols.speed_unit.to_mps();
+    if distance_m >= MIN_DISTANCE_M {
+        return Ok(());
+    }
+    Err(CycleError::NoDistance {
+        at: at(t.len() - 1),
+        distance_m,
+        duration_s: t[t.len() - 1] - t[0],
+    })
 }
 
 fn invalid(
@@ -77,15 +116,41 @@ fn invalid(
 
 fn check_time(time: &[f64], i: usize, at: &dyn Fn(usize) -> Location) -> Result<(), CycleError> {
     let t = time[i];
-    if !t.is_finite() {
-        let expected = "a finite time in s, strictly increasing".to_string();
-        return Err(invalid(at(i), "time_s", t, "is not finite", expected));
+    let problem = if !t.is_finite() {
+        "is not finite"
+    } else if t.abs() > MAX_ABS_TIME_S {
+        "is out of range"
+    } else {
+        ""
+    };
+    if !problem.is_empty() {
+        let expected = format!("a time in [-{MAX_ABS_TIME_S:e}, {MAX_ABS_TIME_S:e}] s");
+        return Err(invalid(at(i), "time_s", t, problem, expected));
     }
-    if i > 0 && t <= time[i - 1] {
+    if i == 0 {
+        return Ok(());
+    }
+    let previous_s = time[i - 1];
+    if t <= previous_s {
         return Err(CycleError::TimeNotIncreasing {
             at: at(i),
             time_s: t,
-            previous_s: time[i - 1],
+            previous_s,
+        });
+    }
+    if t - previous_s > MAX_TIME_STEP_S + SLACK {
+        return Err(CycleError::TimeStep {
+            at: at(i),
+            time_prev_s: previous_s,
+            time_s: t,
+        });
+    }
+    let duration_s = t - time[0];
+    if duration_s > MAX_DURATION_S + SLACK {
+        return Err(CycleError::TooLong {
+            at: at(i),
+            time_s: t,
+            duration_s,
         });
     }
     Ok(())
@@ -144,18 +209,28 @@ fn check_profile(
         return Ok(());
     };
     let x = values[i];
-    if x.is_finite() {
-        return Ok(());
-    }
-    let expected = match kind {
-        ProfileKind::AltitudeM => "a finite altitude in m",
-        ProfileKind::GradePct => "a finite grade in percent",
+    let ((lo, hi), expected) = match kind {
+        ProfileKind::AltitudeM => (
+            ALTITUDE_RANGE_M,
+            format!(
+                "an altitude in [{}, {}] m (roads lie between -430 m and about 5800 m)",
+                ALTITUDE_RANGE_M.0, ALTITUDE_RANGE_M.1
+            ),
+        ),
+        ProfileKind::GradePct => (
+            (-MAX_ABS_GRADE_PCT, MAX_ABS_GRADE_PCT),
+            format!(
+                "a grade in [-{MAX_ABS_GRADE_PCT}, {MAX_ABS_GRADE_PCT}] % \
+                 (the steepest streets are about 35 %)"
+            ),
+        ),
     };
-    Err(invalid(
-        at(i),
-        kind.column(),
-        x,
-        "is not finite",
-        expected.into(),
-    ))
+    let problem = if !x.is_finite() {
+        "is not finite"
+    } else if !(lo - SLACK..=hi + SLACK).contains(&x) {
+        "is out of range"
+    } else {
+        return Ok(());
+    };
+    Err(invalid(at(i), kind.column(), x, problem, expected))
 }

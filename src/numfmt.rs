@@ -1,0 +1,53 @@
+//! Numbers in messages: as written when they are short, in scientific
+//! notation when they are huge or tiny (so `1e308` does not print as 309
+//! digits).
+
+use std::fmt;
+
+/// Magnitudes from this one up print in scientific notation.
+const SCIENTIFIC_FROM: f64 = 1e6;
+/// Non-zero magnitudes below this one print in scientific notation.
+const SCIENTIFIC_BELOW: f64 = 1e-4;
+
+/// `f64` shown for a user: the shortest decimal that reads back as the same
+/// value when 10⁻⁴ ≤ |x| < 10⁶ (or x = 0), else the shortest scientific form
+/// (`1e308`, `-2.5e-7`); `NaN`, `inf` and `-inf` for the non-finite values.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Num(pub f64);
+
+impl fmt::Display for Num {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let x = self.0;
+        let a = x.abs();
+        if x.is_finite() && a != 0.0 && !(SCIENTIFIC_BELOW..SCIENTIFIC_FROM).contains(&a) {
+            write!(f, "{x:e}")
+        } else {
+            write!(f, "{x}")
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn short_numbers_are_kept_and_extremes_go_scientific() {
+        let cases = [
+            (1e308, "1e308"),
+            (-1e308, "-1e308"),
+            (123_456.5, "123456.5"),
+            (120e6, "1.2e8"),
+            (0.0003, "0.0003"),
+            (2.5e-7, "2.5e-7"),
+            (0.0, "0"),
+            (-3.0, "-3"),
+            (f64::NAN, "NaN"),
+            (f64::INFINITY, "inf"),
+            (f64::NEG_INFINITY, "-inf"),
+        ];
+        for (x, want) in cases {
+            assert_eq!(Num(x).to_string(), want, "{x:?}");
+        }
+    }
+}
