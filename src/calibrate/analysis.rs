@@ -181,7 +181,8 @@ pub fn active_constraints(spec: &CalibrationSpec, p: &PointResult) -> Vec<String
         .iter()
         .zip(&p.c)
         .filter(|(k, v)| {
-            let near = |b: Option<f64>| b.is_some_and(|b| (*v - b).abs() <= 0.01 * b.abs().max(1e-9));
+            let near =
+                |b: Option<f64>| b.is_some_and(|b| (*v - b).abs() <= 0.01 * b.abs().max(1e-9));
             near(k.min) || near(k.max)
         })
         .map(|(k, v)| format!("{} = {}", k.quantity.name(), super::num(*v)))

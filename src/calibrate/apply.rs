@@ -137,7 +137,8 @@ mod tests {
             par("driveline.upshift_speeds_kmh", Mode::Scale),
         ];
         let starts = base_values(&base, &ps).unwrap();
-        assert!((starts[0] - 0.08).abs() < 1e-12 && (starts[2] - 1.0).abs() < 1e-12);
+        assert!((starts[0] - base.engine.rich_efficiency_penalty).abs() < 1e-12);
+        assert!((starts[2] - 1.0).abs() < 1e-12);
         let p = apply(&base, Path::new("."), &ps, &[0.2, 90.0, 1.1]).unwrap();
         assert!((p.engine.rich_efficiency_penalty - 0.2).abs() < 1e-12);
         assert!((p.engine.iso_torque_nm[4] - 90.0).abs() < 1e-12);

@@ -125,11 +125,17 @@ pub fn conflict_table(spec: &CalibrationSpec, res: &CalibrationResult) -> Table 
 
 /// The targets out of reach.
 pub fn unreachable_table(spec: &CalibrationSpec, res: &CalibrationResult) -> Table {
-    let columns = ["target", "paper", "tol", "closest |ours − paper|/tol", "at eval"]
-        .iter()
-        .enumerate()
-        .map(|(i, n)| col(n, i >= 1))
-        .collect();
+    let columns = [
+        "target",
+        "paper",
+        "tol",
+        "closest |ours − paper|/tol",
+        "at eval",
+    ]
+    .iter()
+    .enumerate()
+    .map(|(i, n)| col(n, i >= 1))
+    .collect();
     let rows = res
         .unreachable
         .iter()
@@ -165,7 +171,7 @@ fn readme(
     let _ = writeln!(
         s,
         "Written by `{command}` ({} {}). Search: {}; {} search, {} re-check and {} sensitivity \
-         evaluations in the log; this invocation took {:.0} s. Convention: {}.\n",
+         evaluations in the log; this invocation took {:.0} s (evaluations found in the log are read back, not repeated). Convention: {}.\n",
         env!("CARGO_PKG_NAME"),
         env!("CARGO_PKG_VERSION"),
         res.stop,

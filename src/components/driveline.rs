@@ -2,6 +2,7 @@
 //! shift schedule, motor and generator gears, the mixed vehicle's clutch path
 //! and the auxiliary load.
 
+use super::checks::{check_len, check_monotone, Limit};
 use super::{check_range, ParamError};
 use serde::{Deserialize, Serialize};
 
@@ -49,10 +50,10 @@ impl Default for Driveline {
             final_drive_efficiency: 0.97,
             gear_ratios: vec![3.80, 2.35, 1.55, 1.13, 0.90, 0.75, 0.63],
             gearbox_efficiency: 0.97,
-            upshift_speeds_kmh: vec![24.8, 37.5, 51.5, 64.7, 77.6, 92.4],
+            upshift_speeds_kmh: vec![26.1, 39.5, 54.3, 68.2, 81.8, 97.4],
             motor_ratio: 2.00,
             motor_gear_efficiency: 0.98,
-            generator_ratio: 2.4,
+            generator_ratio: 2.83,
             generator_gear_efficiency: 0.98,
             mixed_clutch_ratio: 0.6564,
             mixed_clutch_efficiency: 0.98,
@@ -85,14 +86,20 @@ pub fn output_torque(t_in: f64, ratio: f64, efficiency: f64) -> f64 {
 }
 
 impl Driveline {
-    /// Validates ratios, efficiencies and the shift schedule.
+    /// Validates ratios, efficiencies and the shift schedule: every ratio
+    /// ω_in/ω_out positive, gears taller (smaller ratio) from one to the next,
+    /// one upshift speed fewer than gears, increasing, within the cycles'
+    /// speed range. Ratios an architecture does not use are checked too.
     pub fn validate(&self) -> Result<(), ParamError> {
-        check_range(
-            "driveline.final_drive_ratio",
-            self.final_drive_ratio,
-            0.1,
-            50.0,
-        )?;
+        let ratio = Limit::closed(0.1, 50.0, "", "a gear ratio ω_in/ω_out is positive");
+        for (k, v) in [
+            ("driveline.final_drive_ratio", self.final_drive_ratio),
+            ("driveline.motor_ratio", self.motor_ratio),
+            ("driveline.generator_ratio", self.generator_ratio),
+            ("driveline.mixed_clutch_ratio", self.mixed_clutch_ratio),
+        ] {
+            ratio.check(k, v)?;
+        }
         for (k, v) in [
             (
                 "driveline.final_drive_efficiency",
@@ -125,30 +132,27 @@ impl Driveline {
             0.0,
             1e5,
         )?;
-        if self.gear_ratios.is_empty()
-            || self
-                .gear_ratios
-                .iter()
-                .any(|g| !(g.is_finite() && *g > 0.0))
-        {
-            return Err(ParamError {
-                key: "driveline.gear_ratios".into(),
-                value: format!("{:?}", self.gear_ratios),
-                expected: "at least one positive ratio".into(),
-            });
-        }
-        let shifts = &self.upshift_speeds_kmh;
-        if shifts.len() + 1 != self.gear_ratios.len() || shifts.windows(2).any(|w| w[1] <= w[0]) {
-            return Err(ParamError {
-                key: "driveline.upshift_speeds_kmh".into(),
-                value: format!("{shifts:?}"),
-                expected: format!(
-                    "{} strictly increasing speeds (one fewer than gears)",
-                    self.gear_ratios.len() - 1
-                ),
-            });
-        }
-        Ok(())
+        self.validate_gears()
+    }
+
+    fn validate_gears(&self) -> Result<(), ParamError> {
+        let (gears, shifts) = (&self.gear_ratios, &self.upshift_speeds_kmh);
+        check_len(
+            "driveline.gear_ratios",
+            gears,
+            (1, 16),
+            "gears of the gearbox",
+        )?;
+        Limit::closed(0.1, 20.0, "", "a gear ratio ω_in/ω_out is positive")
+            .check_all("driveline.gear_ratios", gears)?;
+        check_monotone("driveline.gear_ratios", gears, false, "each gear taller")?;
+        let n = gears.len() - 1;
+        let one_fewer = (n, n);
+        let why = format!("one per upshift of the {} gears", gears.len());
+        check_len("driveline.upshift_speeds_kmh", shifts, one_fewer, &why)?;
+        Limit::above(0.0, 250.0, "km/h", "a vehicle speed of a cycle")
+            .check_all("driveline.upshift_speeds_kmh", shifts)?;
+        check_monotone("driveline.upshift_speeds_kmh", shifts, true, "one per gear")
     }
 
     /// Gear (0-based index) for vehicle speed v: the number of upshift speeds ≤ v.
@@ -199,8 +203,8 @@ mod tests {
     fn gear_schedule_follows_vehicle_speed() {
         let d = Driveline::default();
         assert_eq!(d.gear(0.0), 0);
-        assert_eq!(d.gear(24.0 / 3.6), 0);
-        assert_eq!(d.gear(25.0 / 3.6), 1);
+        assert_eq!(d.gear(26.0 / 3.6), 0);
+        assert_eq!(d.gear(26.2 / 3.6), 1);
         assert_eq!(d.gear(142.0 / 3.6), 6);
     }
 

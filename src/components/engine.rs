@@ -1,7 +1,8 @@
 //! Hydrogen combustion engine (MODEL.md §4): full load, friction, Willans
 //! efficiency, air/fuel ratio λ, H2 consumption and engine-out NOx.
 
-use super::{check_range, ParamError};
+use super::engine_checks::{read_fuel_map, read_nox_map};
+use super::ParamError;
 use crate::maps::{Extrapolate, Map1d, Map2d, MapError};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -25,6 +26,7 @@ pub struct Engine {
     /// Stoichiometric air/fuel mass ratio.
     pub stoich_air_fuel: f64,
     /// Friction T_fr = c0 + c1·ω + c2·ω² (Nm): [c0, c1, c2].
+    #[serde(deserialize_with = "super::checks::exact_array")]
     pub friction_coeffs: [f64; 3],
     /// Pumping torque T_pump = p0·max(0, 1 − T/T_p): p0, Nm.
     pub pumping_torque_nm: f64,
@@ -92,23 +94,23 @@ impl Default for Engine {
             rated_power_w: 163_000.0,
             lower_heating_value_jpkg: 120e6,
             stoich_air_fuel: 34.3,
-            friction_coeffs: [14.8, 0.03, 7e-5],
+            friction_coeffs: [14.8, 0.03, 2.03e-5],
             pumping_torque_nm: 10.0,
             pumping_load_nm: 60.0,
-            willans_peak: 0.50,
-            willans_high_slope: 3.5e-4,
-            willans_high_knee_radps: 180.0,
+            willans_peak: 0.502,
+            willans_high_slope: 2.39e-4,
+            willans_high_knee_radps: 157.0,
             willans_low_slope: 3e-4,
             willans_low_knee_radps: 120.0,
             iso_speed_radps: vec![0.0, 150.0, 300.0, 400.0, 630.0],
-            iso_torque_nm: vec![80.0, 102.0, 110.0, 110.0, 93.0],
+            iso_torque_nm: vec![80.0, 103.4, 110.0, 113.1, 99.2],
             lambda_iso: 2.4,
             lambda_lean_span: 0.8,
             lambda_full_load: 2.0,
             lambda_rich_drop: 0.2,
-            rich_efficiency_penalty: 0.08,
+            rich_efficiency_penalty: 0.131,
             nox_ref_ppm: 100.0,
-            nox_exp_coeff: 6.5,
+            nox_exp_coeff: 6.62,
             nox_lambda_ref: 2.0,
             nox_max_ppm: 3000.0,
             fuel_map_csv: None,
@@ -134,25 +136,11 @@ pub enum EngineError {
 }
 
 impl Engine {
-    /// Validates the parameters and builds the curves and measured maps
-    /// (paths relative to `base_dir`). Must be called before evaluation.
+    /// Validates the parameters ([`Engine::validate`]) and builds the curves
+    /// and measured maps (paths relative to `base_dir`). Must be called
+    /// before evaluation.
     pub fn prepare(&mut self, base_dir: &Path) -> Result<(), EngineError> {
-        check_range("engine.speed_min_radps", self.speed_min_radps, 1.0, 2000.0)?;
-        check_range(
-            "engine.speed_max_radps",
-            self.speed_max_radps,
-            self.speed_min_radps + 1.0,
-            3000.0,
-        )?;
-        check_range("engine.rated_power_w", self.rated_power_w, 1e3, 2e6)?;
-        check_range(
-            "engine.lower_heating_value_jpkg",
-            self.lower_heating_value_jpkg,
-            1e6,
-            2e8,
-        )?;
-        check_range("engine.willans_peak", self.willans_peak, 0.05, 0.7)?;
-        check_range("engine.lambda_iso", self.lambda_iso, 1.0, 5.0)?;
+        self.validate()?;
         let full_load = Map1d::new(
             "engine.full_load",
             self.full_load_speed_radps.clone(),
@@ -166,19 +154,11 @@ impl Engine {
             Extrapolate::Clamp,
         )?;
         let fuel_map = match &self.fuel_map_csv {
-            Some(p) => Some(Map2d::read_csv(
-                &base_dir.join(p),
-                |v| v >= 0.0,
-                "a non-negative H2 rate in g/s",
-            )?),
+            Some(p) => Some(read_fuel_map(&base_dir.join(p))?),
             None => None,
         };
         let nox_map = match &self.nox_map_csv {
-            Some(p) => Some(Map2d::read_csv(
-                &base_dir.join(p),
-                |v| v >= 0.0,
-                "a non-negative NOx rate in mg/s",
-            )?),
+            Some(p) => Some(read_nox_map(&base_dir.join(p))?),
             None => None,
         };
         self.derived = Some(Derived {
@@ -363,24 +343,42 @@ mod tests {
         assert!((0.43..=0.45).contains(&best), "peak efficiency {best}");
     }
 
-    /// MODEL.md §4's brake efficiencies at 200 rad/s; at 352 rad/s/150 Nm the
-    /// calibrated map (README, CALIBRATION step 3: Willans knee 230 → 180
-    /// rad/s, friction rising faster with speed) gives 0.346 instead of
-    /// MODEL.md's 0.365.
+    /// Brake efficiencies of the calibrated map (README, CALIBRATION step 4):
+    /// MODEL.md §4's values at 200 rad/s up to 100 Nm; above the ultra-lean
+    /// iso-line the efficiency stays flat (0.405 at 150 Nm, 0.424 at 300 Nm
+    /// against MODEL.md's 0.44), and 0.362 at 352 rad/s/150 Nm (MODEL.md: 0.365).
     #[test]
-    fn brake_efficiency_anchors_of_model_section_4() {
+    fn brake_efficiency_anchors_of_the_calibrated_map() {
         let e = engine();
         for (w, t, eta) in [
             (200.0, 20.0, 0.20),
             (200.0, 45.0, 0.32),
             (200.0, 100.0, 0.40),
-            (200.0, 300.0, 0.44),
-            (352.0, 150.0, 0.346),
+            (200.0, 150.0, 0.405),
+            (200.0, 300.0, 0.424),
+            (352.0, 150.0, 0.362),
         ] {
             let got = e.efficiency(w, t).unwrap();
             assert!(
-                (got - eta).abs() < 0.01,
+                (got - eta).abs() < 0.005,
                 "η({w},{t}) = {got}, expected {eta}"
+            );
+        }
+    }
+
+    /// The paper's S★ keeps "a preferred maximum engine torque": rich,
+    /// high-NOx full load must not be much more efficient than the top of the
+    /// ultra-lean region: at most 2.5 points above η at T_iso from 150 to
+    /// 400 rad/s (above, friction dominates at T_iso: 3.2 points at 500 rad/s).
+    #[test]
+    fn full_load_is_not_much_more_efficient_than_the_ultra_lean_limit() {
+        let e = engine();
+        for w in [150.0, 200.0, 300.0, 400.0] {
+            let lean = e.efficiency(w, e.iso_torque(w)).unwrap();
+            let full = e.efficiency(w, e.max_torque(w).unwrap() - 0.5).unwrap();
+            assert!(
+                full - lean <= 0.025,
+                "at {w} rad/s: η {lean} at T_iso, {full} at full load"
             );
         }
     }
