@@ -245,6 +245,11 @@ impl Map2d {
         &self.torques
     }
 
+    /// The values, row-major: `values()[i·n + j]` at (speeds[i], torques[j]).
+    pub fn values(&self) -> &[f64] {
+        &self.values
+    }
+
     /// Name (usually the source file).
     pub fn name(&self) -> &str {
         &self.name

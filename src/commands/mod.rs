@@ -41,7 +41,10 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
 /// The parameter set of `--vehicle` (or the defaults) under `--convention`
 /// (or `default` when the option is absent).
 pub fn load_params(model: &ModelArgs, default: Convention) -> Result<VehicleParams> {
-    Ok(model.convention.unwrap_or(default).apply(&raw_params(model)?))
+    Ok(model
+        .convention
+        .unwrap_or(default)
+        .apply(&raw_params(model)?))
 }
 
 /// The parameter set of `--vehicle` (or the defaults) as given.

@@ -53,6 +53,8 @@ impl Battery {
     /// Validates ranges and ordering of the limits.
     pub fn validate(&self) -> Result<(), ParamError> {
         check_range("battery.capacity_ah", self.capacity_ah, 0.1, 1e4)?;
+        super::checks::Limit::closed(0.0, 1000.0, "V", "V_oc = α·SoC + β rises with charge")
+            .check("battery.voc_slope_v", self.voc_slope_v)?;
         check_range("battery.resistance_ohm", self.resistance_ohm, 1e-6, 10.0)?;
         check_range("battery.voc_offset_v", self.voc_offset_v, 1.0, 2000.0)?;
         check_range("battery.power_min_w", self.power_min_w, -1e7, 0.0)?;

@@ -2,10 +2,14 @@
 //! paper eqs. 15–16): torque limits and the electric power P = T·ω + P_l(ω, T).
 //! As every component method, they take the speed first, then the torque.
 
+use super::checks::Limit;
 use super::{check_range, ParamError};
 use crate::maps::{Map2d, MapError};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
+
+/// Largest loss of a measured loss map, W.
+pub const MAX_LOSS_W: f64 = 1e7;
 
 /// Machine parameters; a measured loss map may replace the analytic loss law.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -21,6 +25,7 @@ pub struct Machine {
     pub mass_kg: f64,
     /// Loss law P_l = c0 + c1|T| + c2·T² + c3|ω| + c4·ω² + c5|ω|³ + c6·max(0, |ω| − ω_b)², W:
     /// [c0, c1, c2, c3, c4, c5, c6].
+    #[serde(deserialize_with = "super::checks::exact_array")]
     pub loss_coeffs: [f64; 7],
     /// Optional measured loss map (W over rad/s × Nm; a torque axis with no
     /// negative entry is read as |T|), path relative to the parameter file.
@@ -45,19 +50,26 @@ impl Default for Machine {
 }
 
 impl Machine {
-    /// Validates the parameters and loads the measured loss map if one is named.
-    pub fn prepare(&mut self, base_dir: &Path) -> Result<(), MachineError> {
+    /// Checks every parameter (the mass too, though it is informative).
+    pub fn validate(&self) -> Result<(), ParamError> {
         check_range("machine.peak_torque_nm", self.peak_torque_nm, 1.0, 1e4)?;
         check_range("machine.rated_power_w", self.rated_power_w, 1e3, 2e6)?;
         check_range("machine.speed_max_radps", self.speed_max_radps, 10.0, 1e5)?;
-        for (i, c) in self.loss_coeffs.iter().enumerate() {
-            check_range(&format!("machine.loss_coeffs[{i}]"), *c, 0.0, 1e6)?;
-        }
+        Limit::closed(1.0, 1000.0, "kg", "the mass of one electric machine")
+            .check("machine.mass_kg", self.mass_kg)?;
+        Limit::closed(0.0, 1e6, "", "a loss term; negative would create power")
+            .check_all("machine.loss_coeffs", &self.loss_coeffs)
+    }
+
+    /// Validates the parameters and loads the measured loss map if one is
+    /// named (every loss in [0, [`MAX_LOSS_W`]] W).
+    pub fn prepare(&mut self, base_dir: &Path) -> Result<(), MachineError> {
+        self.validate()?;
         self.loss_map = match &self.loss_map_csv {
             Some(p) => Some(Map2d::read_csv(
                 &base_dir.join(p),
-                |v| v >= 0.0,
-                "a non-negative loss in W",
+                |v| (0.0..=MAX_LOSS_W).contains(&v),
+                &format!("a loss in [0, {MAX_LOSS_W:e}] W"),
             )?),
             None => None,
         };

@@ -2,8 +2,10 @@
 //! with small, pure methods (MODEL.md §2–6).
 
 pub mod battery;
+mod checks;
 pub mod driveline;
 pub mod engine;
+mod engine_checks;
 pub mod machine;
 pub mod road;
 
@@ -32,8 +34,12 @@ pub(crate) fn check_range(key: &str, value: f64, lo: f64, hi: f64) -> Result<(),
     } else {
         Err(ParamError {
             key: key.to_string(),
-            value: value.to_string(),
-            expected: format!("a finite number in [{lo}, {hi}]"),
+            value: crate::numfmt::Num(value).to_string(),
+            expected: format!(
+                "a finite number in [{}, {}]",
+                crate::numfmt::Num(lo),
+                crate::numfmt::Num(hi)
+            ),
         })
     }
 }

@@ -1,7 +1,8 @@
 //! Road load (MODEL.md §2; paper eqs. 5–7): the traction force a mission
 //! demands of a vehicle of a given mass.
 
-use super::{check_range, ParamError};
+use super::checks::Limit;
+use super::ParamError;
 use serde::{Deserialize, Serialize};
 
 /// Road-load parameters (MODEL.md §2; paper eqs. 5–7).
@@ -49,16 +50,41 @@ impl Road {
 
     /// Checks every parameter against its plausible range.
     pub(crate) fn validate(&self) -> Result<(), ParamError> {
-        check_range("road.rolling_resistance", self.rolling_resistance, 0.0, 0.1)?;
-        check_range("road.air_density_kgpm3", self.air_density_kgpm3, 0.5, 2.0)?;
-        check_range("road.drag_area_m2", self.drag_area_m2, 0.0, 20.0)?;
-        check_range("road.wheel_radius_m", self.wheel_radius_m, 0.1, 1.0)?;
-        check_range("road.gravity_mps2", self.gravity_mps2, 9.0, 10.5)?;
-        check_range(
-            "road.equivalent_mass_factor",
-            self.equivalent_mass_factor,
-            1.0,
-            1.5,
-        )
+        let checks = [
+            (
+                "road.rolling_resistance",
+                self.rolling_resistance,
+                Limit::closed(0.0, 0.1, "", "tyres on a road: about 0.01"),
+            ),
+            (
+                "road.air_density_kgpm3",
+                self.air_density_kgpm3,
+                Limit::closed(0.5, 2.0, "kg/m³", "air from sea level to high passes"),
+            ),
+            (
+                "road.drag_area_m2",
+                self.drag_area_m2,
+                Limit::closed(0.0, 20.0, "m²", "c_d·A of a road vehicle"),
+            ),
+            (
+                "road.wheel_radius_m",
+                self.wheel_radius_m,
+                Limit::closed(0.1, 1.0, "m", "a road wheel"),
+            ),
+            (
+                "road.gravity_mps2",
+                self.gravity_mps2,
+                Limit::closed(9.0, 10.5, "m/s²", "on Earth: 9.78 to 9.83"),
+            ),
+            (
+                "road.equivalent_mass_factor",
+                self.equivalent_mass_factor,
+                Limit::closed(1.0, 1.5, "", "rotating parts add to the mass"),
+            ),
+        ];
+        for (key, value, limit) in checks {
+            limit.check(key, value)?;
+        }
+        Ok(())
     }
 }

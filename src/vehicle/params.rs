@@ -160,22 +160,33 @@ impl VehicleParams {
         toml::to_string_pretty(self).expect("parameters serialise to TOML")
     }
 
-    fn prepare(&mut self, base_dir: &Path, file: &Path) -> Result<(), ParamsError> {
-        let param = |cause| ParamsError::Param {
-            file: file.to_path_buf(),
-            cause,
-        };
-        self.road.validate().map_err(param)?;
-        self.driveline.validate().map_err(param)?;
-        self.battery.validate().map_err(param)?;
+    /// Checks every parameter of every component against its physical range
+    /// (with the unit and the reason in the message), NaN and infinities
+    /// included, and the length of every vector; parameters an architecture
+    /// does not use are checked too. Measured maps are checked when they are
+    /// read. [`VehicleParams::load`] and [`VehicleParams::from_toml_str`] run
+    /// it; a caller that changes fields should run it again.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        self.road.validate()?;
+        self.driveline.validate()?;
+        self.battery.validate()?;
         for (k, m) in [
             ("masses.base_kg", self.masses.base_kg),
             ("masses.parallel_kg", self.masses.parallel_kg),
             ("masses.series_kg", self.masses.series_kg),
             ("masses.mixed_kg", self.masses.mixed_kg),
         ] {
-            crate::components::check_range(k, m, 100.0, 1e5).map_err(param)?;
+            crate::components::check_range(k, m, 100.0, 1e5)?;
         }
+        self.engine.validate()?;
+        self.machine.validate()
+    }
+
+    fn prepare(&mut self, base_dir: &Path, file: &Path) -> Result<(), ParamsError> {
+        self.validate().map_err(|cause| ParamsError::Param {
+            file: file.to_path_buf(),
+            cause,
+        })?;
         self.engine
             .prepare(base_dir)
             .map_err(|cause| ParamsError::Engine {
@@ -257,6 +268,116 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(m.contains("nowhere.csv"), "{m}");
+    }
+
+    /// The default TOML with the `n`-th numeric value (scalar or array
+    /// entry) replaced by `value`, and the key that value belongs to.
+    fn with_value(n: usize, value: &str) -> Option<(String, String)> {
+        let text = VehicleParams::default().to_toml_string();
+        let (mut section, mut array, mut index, mut seen) = ("", String::new(), 0, 0);
+        let mut out = Vec::new();
+        let mut key = None;
+        for line in text.lines() {
+            let t = line.trim();
+            let mut replaced = line.to_string();
+            if t.starts_with('[') && t.ends_with(']') && !t.contains('=') {
+                section = t.trim_matches(['[', ']']);
+            } else if let Some((k, v)) = t.split_once(" = ") {
+                array = String::new();
+                if v == "[" {
+                    (array, index) = (format!("{section}.{}", k), 0);
+                } else if v.parse::<f64>().is_ok() {
+                    if seen == n {
+                        replaced = format!("{k} = {value}");
+                        key = Some(format!("{section}.{k}"));
+                    }
+                    seen += 1;
+                }
+            } else if !array.is_empty() && t.trim_end_matches(',').parse::<f64>().is_ok() {
+                if seen == n {
+                    replaced = format!("{value},");
+                    key = Some(format!("{array}[{index}]"));
+                }
+                (seen, index) = (seen + 1, index + 1);
+            }
+            out.push(replaced);
+        }
+        key.map(|k| (out.join("\n"), k))
+    }
+
+    #[test]
+    fn nan_and_infinities_are_refused_for_every_numeric_key() {
+        let mut keys = 0;
+        for n in 0.. {
+            let Some((_, key)) = with_value(n, "nan") else {
+                break;
+            };
+            keys += 1;
+            for value in ["nan", "inf", "-inf", "1e308", "-1e308"] {
+                let (text, _) = with_value(n, value).unwrap();
+                let e = VehicleParams::from_toml_str(&text, Path::new("v.toml"), Path::new("."))
+                    .expect_err(&format!("{key} = {value} must be refused"));
+                let m = e.to_string();
+                assert!(
+                    m.contains("v.toml") && m.contains(&key),
+                    "{key} = {value}: {m}"
+                );
+            }
+        }
+        assert!(keys > 70, "only {keys} numeric keys found");
+    }
+
+    #[test]
+    fn the_reported_reproducers_are_refused_with_units_and_reasons() {
+        let cases = [
+            (
+                "mass_kg = 40.0",
+                "mass_kg = nan",
+                "machine.mass_kg = NaN",
+                "kg",
+            ),
+            (
+                "mixed_clutch_ratio = 0.6564",
+                "mixed_clutch_ratio = 0",
+                "= 0",
+                "positive",
+            ),
+            ("nox_ref_ppm = 100.0", "nox_ref_ppm = -100", "= -100", "ppm"),
+            (
+                "pumping_torque_nm = 10.0",
+                "pumping_torque_nm = -1000",
+                "= -1000",
+                "Nm",
+            ),
+        ];
+        let text = VehicleParams::default().to_toml_string();
+        for (from, to, value, unit) in cases {
+            assert!(text.contains(from), "{from}");
+            let m = VehicleParams::from_toml_str(
+                &text.replace(from, to),
+                Path::new("v.toml"),
+                Path::new("."),
+            )
+            .unwrap_err()
+            .to_string();
+            assert!(m.contains(value) && m.contains(unit), "{to}: {m}");
+        }
+        let mut p = VehicleParams::default();
+        p.driveline.generator_ratio = -2.4;
+        let m = p.validate().unwrap_err().to_string();
+        assert!(m.contains("driveline.generator_ratio = -2.4"), "{m}");
+    }
+
+    #[test]
+    fn coefficient_arrays_must_have_their_exact_length() {
+        let text = VehicleParams::default().to_toml_string();
+        for (key, extra) in [("loss_coeffs = [", "1.0"), ("friction_coeffs = [", "2.0")] {
+            let longer = text.replacen(key, &format!("{key}\n    {extra},"), 1);
+            let m = VehicleParams::from_toml_str(&longer, Path::new("v.toml"), Path::new("."))
+                .unwrap_err()
+                .to_string();
+            assert!(m.contains("v.toml") && m.contains("invalid length"), "{m}");
+        }
     }
 
     #[test]
