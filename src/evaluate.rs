@@ -1,9 +1,12 @@
 //! Evaluation of one mission: the base vehicle, and for each hybrid its
 //! candidates, Pareto front and KPIs.
 
+mod checks;
+
 use crate::cycle::GradeOptions;
 use crate::kpi::Kpis;
 use crate::mission::Mission;
+use crate::numfmt::Approx;
 use crate::ocp::{DpSettings, OcpError};
 use crate::pareto::{compute_front, Front, SweepInput, SweepSettings};
 use crate::simulate::{simulate_base, SimulateError, Simulation};
@@ -116,6 +119,60 @@ pub enum EvalError {
         /// Stage start, s.
         time_s: f64,
     },
+    /// The base vehicle burns no H2 or emits no NOx: every KPI is relative
+    /// to both.
+    #[error(
+        "{mission}: the base vehicle burns {} g H2 and emits {} g NOx, so the savings \
+         relative to it are undefined; likely cause: {cause}",
+        Approx(*.h2_g),
+        Approx(*.nox_g)
+    )]
+    DegenerateBase {
+        /// Mission name.
+        mission: String,
+        /// H2₀, g.
+        h2_g: f64,
+        /// NOx₀, g.
+        nox_g: f64,
+        /// The likely cause.
+        cause: &'static str,
+    },
+    /// A front point is not a finite amount ≥ 0.
+    #[error(
+        "{mission}, {arch}: the front point of weight λ_N = {} has H2 {} g and NOx {} g, \
+         not finite amounts >= 0; likely cause: an engine, machine or battery parameter or \
+         measured map outside its physical range (`h2hev vehicle check` names it)",
+        Approx(*.weight),
+        Approx(*.h2_g),
+        Approx(*.nox_g)
+    )]
+    UnphysicalFront {
+        /// Mission name.
+        mission: String,
+        /// Architecture.
+        arch: Arch,
+        /// The NOx weight λ_N of the point.
+        weight: f64,
+        /// Its H2, g.
+        h2_g: f64,
+        /// Its NOx, g.
+        nox_g: f64,
+    },
+    /// A KPI is not finite.
+    #[error(
+        "{mission}, {arch}: KPI {name} is {value}; likely cause: a front point or a base \
+         value of zero that a KPI divides by"
+    )]
+    UndefinedKpi {
+        /// Mission name.
+        mission: String,
+        /// Architecture.
+        arch: Arch,
+        /// The KPI.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+    },
     /// The optimisation failed.
     #[error("{mission}, {arch}: {cause}")]
     Ocp {
@@ -163,7 +220,10 @@ pub fn candidates(
     }
 }
 
-/// Front and KPIs of one hybrid against the base simulation.
+/// Front and KPIs of one hybrid against the base simulation. Results are
+/// checked: a base vehicle without H2 or NOx, a front point that is not a
+/// finite amount ≥ 0 or a KPI that is not finite is an error naming its
+/// likely cause.
 pub fn evaluate_arch(
     params: &VehicleParams,
     mission: &Mission,
@@ -172,6 +232,7 @@ pub fn evaluate_arch(
     settings: &Settings,
 ) -> Result<ArchResult, EvalError> {
     let t0 = Instant::now();
+    checks::check_base(base)?;
     let set = candidates(params, mission, arch, &settings.candidates)?;
     let input = SweepInput {
         set: &set,
@@ -185,7 +246,9 @@ pub fn evaluate_arch(
         arch,
         cause,
     })?;
+    checks::check_front(&mission.name, arch, &front)?;
     let kpis = Kpis::new(&front, base.h2_g, base.nox_g);
+    checks::check_kpis(&mission.name, arch, &kpis)?;
     Ok(ArchResult {
         arch,
         transitions: front.points.iter().map(|p| p.transitions).sum(),

@@ -1,6 +1,6 @@
 //! Numbers in messages: as written when they are short, in scientific
 //! notation when they are huge or tiny (so `1e308` does not print as 309
-//! digits).
+//! digits); computed numbers rounded to six significant digits.
 
 use std::fmt;
 
@@ -27,9 +27,44 @@ impl fmt::Display for Num {
     }
 }
 
+/// A computed `f64` shown for a user: rounded to [`SIGNIFICANT`] significant
+/// digits, then shown as [`Num`] (`360.5305409891968` → `360.531`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Approx(pub f64);
+
+/// Significant digits of [`Approx`].
+pub const SIGNIFICANT: usize = 6;
+
+impl fmt::Display for Approx {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let x = self.0;
+        let rounded = if x.is_finite() {
+            format!("{x:.*e}", SIGNIFICANT - 1).parse().unwrap_or(x)
+        } else {
+            x
+        };
+        Num(rounded).fmt(f)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn computed_numbers_keep_six_significant_digits() {
+        let cases = [
+            (360.5305409891968, "360.531"),
+            (999_999_999.0, "1e9"),
+            (0.1 + 0.2, "0.3"),
+            (1.0 / 3.0 * 1e-7, "3.33333e-8"),
+            (0.0, "0"),
+            (f64::NAN, "NaN"),
+        ];
+        for (x, want) in cases {
+            assert_eq!(Approx(x).to_string(), want, "{x:?}");
+        }
+    }
 
     #[test]
     fn short_numbers_are_kept_and_extremes_go_scientific() {

@@ -303,10 +303,14 @@ pub fn pareto_points(points: &[OperatingPoint]) -> Vec<&OperatingPoint> {
 }
 
 /// H2 at a NOx level by linear interpolation between the two neighbouring
-/// front points; clamped to the front's ends. Returns (H2, NOx) of the point used.
+/// front points; clamped to the front's ends. Returns (H2, NOx) of the point used,
+/// or (NaN, NaN) when there is nothing to interpolate (no point, or a NaN
+/// among `nox` and the points' NOx); results are checked in [`crate::evaluate`].
 pub fn interpolate_at_nox(points: &[OperatingPoint], nox: f64) -> (f64, f64) {
     let f = pareto_points(points);
-    let (first, last) = (f[0], f[f.len() - 1]);
+    let (Some(&first), Some(&last)) = (f.first(), f.last()) else {
+        return (f64::NAN, f64::NAN);
+    };
     if nox <= first.nox_g {
         return (first.h2_g, first.nox_g);
     }
@@ -314,6 +318,9 @@ pub fn interpolate_at_nox(points: &[OperatingPoint], nox: f64) -> (f64, f64) {
         return (last.h2_g, last.nox_g);
     }
     let i = f.partition_point(|p| p.nox_g <= nox);
+    if i == 0 || i == f.len() {
+        return (f64::NAN, f64::NAN);
+    }
     let (a, b) = (f[i - 1], f[i]);
     let t = (nox - a.nox_g) / (b.nox_g - a.nox_g);
     (a.h2_g + t * (b.h2_g - a.h2_g), nox)
@@ -482,6 +489,16 @@ mod tests {
         assert!(rows[1].pareto && !rows[2].pareto);
         let e = parse_front_csv("weight,h2_g\nx,1\n").unwrap_err();
         assert!(e.contains("line"), "{e}");
+    }
+
+    #[test]
+    fn interpolation_at_a_nan_nox_gives_nan_instead_of_a_panic() {
+        let f = front();
+        let (h2, nox) = interpolate_at_nox(&f.points, f64::NAN);
+        assert!(h2.is_nan() && nox.is_nan());
+        let nan = [point(0.0, 1.0, f64::NAN), point(1.0, 2.0, f64::NAN)];
+        assert!(interpolate_at_nox(&nan, 0.5).0.is_nan());
+        assert!(interpolate_at_nox(&[], 0.5).0.is_nan());
     }
 
     #[test]

@@ -15,6 +15,7 @@
 //! convention, see [`crate::vehicle::Convention`]).
 
 use crate::mission::{Mission, WheelDemand};
+use crate::numfmt::Approx;
 use crate::vehicle::{Arch, VehicleParams};
 use serde::Serialize;
 
@@ -37,6 +38,28 @@ pub enum SimulateError {
         /// Gear (1-based).
         gear: usize,
     },
+    /// The engine gives a rate that is not a finite amount ≥ 0.
+    #[error(
+        "{mission}: at t = {time_s} s the base engine at {speed:.1} rad/s and {torque:.1} Nm \
+         gives H2 {} g/s and NOx {} g/s, not finite amounts >= 0; likely cause: an engine \
+         parameter or measured map outside its physical range (`h2hev vehicle check` names it)",
+        Approx(*.h2_gps),
+        Approx(*.nox_gps)
+    )]
+    Unphysical {
+        /// Mission name.
+        mission: String,
+        /// Stage start time, s.
+        time_s: f64,
+        /// Engine speed, rad/s.
+        speed: f64,
+        /// Engine torque, Nm.
+        torque: f64,
+        /// H2 rate, g/s.
+        h2_gps: f64,
+        /// NOx rate, g/s.
+        nox_gps: f64,
+    },
     /// The engine speed exceeds its maximum.
     #[error("{mission}: at t = {time_s} s the base vehicle needs {required:.1} rad/s engine speed in gear {gear}, above the maximum {available:.1} rad/s")]
     Speed {
@@ -51,6 +74,25 @@ pub enum SimulateError {
         /// Gear (1-based).
         gear: usize,
     },
+}
+
+impl SimulateError {
+    /// The error for a stage whose H2 or NOx rate is not a finite amount ≥ 0.
+    fn unphysical(mission: &str, time_s: f64, speed: f64, torque: f64, rates: (f64, f64)) -> Self {
+        SimulateError::Unphysical {
+            mission: mission.to_string(),
+            time_s,
+            speed,
+            torque,
+            h2_gps: rates.0,
+            nox_gps: rates.1,
+        }
+    }
+}
+
+/// Whether a rate or an amount is finite and ≥ 0.
+fn physical(x: f64) -> bool {
+    x.is_finite() && x >= 0.0
 }
 
 /// One stage of the base vehicle.
@@ -236,6 +278,16 @@ fn stage(
         });
     }
     let (h2, nox) = e.operate(w_e, t_e).ok_or_else(err_speed)?;
+    if !(physical(h2) && physical(nox)) {
+        let name = &mission.name;
+        return Err(SimulateError::unphysical(
+            name,
+            row.time_s,
+            w_e,
+            t_e,
+            (h2, nox),
+        ));
+    }
     energy.fuel_j += h2 * 1e-3 * e.lower_heating_value_jpkg * dt;
     energy.engine_j += w_e * t_e * dt;
     energy.wheel_positive_j += wheel_w * dt;

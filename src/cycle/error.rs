@@ -10,7 +10,7 @@ use super::units::{
     SpeedUnit, MAX_ACCEL_MPS2, MAX_COLUMNS, MAX_DURATION_S, MAX_FILE_BYTES, MAX_METADATA,
     MAX_SAMPLES, MAX_TIME_STEP_S, MIN_DISTANCE_M,
 };
-use crate::numfmt::Num;
+use crate::numfmt::{Approx, Num};
 
 /// Where a problem was found.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -187,7 +187,7 @@ pub enum CycleError {
          longer ones)",
         Num(*.time_prev_s),
         Num(*.time_s),
-        Num(.time_s - .time_prev_s),
+        Approx(.time_s - .time_prev_s),
         MAX_TIME_STEP_S
     )]
     TimeStep {
@@ -203,7 +203,7 @@ pub enum CycleError {
         "{at}, column time_s: value {} s is {} s after the first sample; expected a cycle \
          of at most {} s (24 h)",
         Num(*.time_s),
-        Num(*.duration_s),
+        Approx(*.duration_s),
         MAX_DURATION_S
     )]
     TooLong {
@@ -224,8 +224,8 @@ pub enum CycleError {
     #[error(
         "{at} (last sample): the cycle covers {} m in {} s (a parked vehicle); expected \
          at least {} m, without which fuel per km and savings are undefined",
-        Num(*.distance_m),
-        Num(*.duration_s),
+        Approx(*.distance_m),
+        Approx(*.duration_s),
         MIN_DISTANCE_M
     )]
     NoDistance {

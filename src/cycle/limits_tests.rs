@@ -23,7 +23,7 @@ fn a_gap_of_a_billion_seconds_is_refused_at_its_line() {
     let msg = error("time_s,speed_mps\n0,10\n1,10\n1000000000,10\n");
     assert_eq!(
         msg,
-        "cycles/x.csv line 4, column time_s: time jumps from 1 s to 1e9 s, a gap of 9.99999999e8 s; \
+        "cycles/x.csv line 4, column time_s: time jumps from 1 s to 1e9 s, a gap of 1e9 s; \
          expected steps of at most 60 s (shorter gaps are interpolated linearly; split the \
          recording at longer ones)"
     );
