@@ -246,7 +246,7 @@ fn table5_section(o: &mut String, study: &PaperStudy, t: &ReportTables) {
         for set in &study.sets {
             let _ = writeln!(
                 o,
-                "- {}: the {} missions of `{}`{}.",
+                "- {}: {} missions of `{}`{}.",
                 set.set.label,
                 set.missions.len(),
                 set.set.dir.display(),
@@ -254,7 +254,7 @@ fn table5_section(o: &mut String, study: &PaperStudy, t: &ReportTables) {
                     String::new()
                 } else {
                     format!(
-                        "; {} failed: {}",
+                        "; not evaluated ({}): {}",
                         set.failures.len(),
                         set.failures
                             .iter()

@@ -8,10 +8,11 @@
 
 use super::*;
 use crate::cycle::Cycle;
-use crate::evaluate::{evaluate_mission, Settings};
+use crate::evaluate::{evaluate_arch, Settings};
 use crate::kpi::Kpis;
 use crate::mission::Mission;
 use crate::report::tables::{summarize, Cell, Column, Summary, Table};
+use crate::simulate::simulate_base;
 use crate::study::collect_inputs;
 use crate::vehicle::{Arch, VehicleParams};
 use rayon::prelude::*;
@@ -43,32 +44,42 @@ pub struct SetMission {
 pub struct SetRun {
     /// The set.
     pub set: MissionSet,
-    /// Missions evaluated, sorted by id.
+    /// Missions evaluated, sorted by id (with the hybrids that could drive them).
     pub missions: Vec<SetMission>,
-    /// Missions that failed, with the reason.
+    /// Missions, or "mission (arch)", that failed, with the reason.
     pub failures: Vec<(String, String)>,
 }
 
-/// The KPIs of one mission per hybrid, or why it failed.
-type MissionKpis = Result<Vec<(Arch, Kpis)>, String>;
-
-fn one(params: &VehicleParams, settings: &Settings, path: &Path) -> MissionKpis {
+/// The KPIs of one mission per hybrid that could drive it, and why the
+/// others could not (or why the mission itself failed).
+fn one(
+    params: &VehicleParams,
+    settings: &Settings,
+    path: &Path,
+) -> Result<(Vec<(Arch, Kpis)>, Vec<(Arch, String)>), String> {
     let cycle = Cycle::read_csv(path).map_err(|e| e.to_string())?;
     let mission = Mission::from_cycle(&cycle, &settings.grade()).map_err(|e| e.to_string())?;
-    let res =
-        evaluate_mission(params, &mission, &Arch::HYBRIDS, settings).map_err(|e| e.to_string())?;
-    Ok(res.archs.into_iter().map(|r| (r.arch, r.kpis)).collect())
+    let base = simulate_base(params, &mission).map_err(|e| e.to_string())?;
+    let mut ok = Vec::new();
+    let mut failed = Vec::new();
+    for arch in Arch::HYBRIDS {
+        match evaluate_arch(params, &mission, &base, arch, settings) {
+            Ok(r) => ok.push((arch, r.kpis)),
+            Err(e) => failed.push((arch, e.to_string())),
+        }
+    }
+    Ok((ok, failed))
 }
 
-/// Evaluates every mission of a set (in parallel); a failing mission is
-/// recorded and the others go on.
+/// Evaluates every mission of a set (in parallel); a mission or a hybrid
+/// that fails is recorded and the others go on.
 pub fn run_set(
     params: &VehicleParams,
     settings: &Settings,
     set: &MissionSet,
 ) -> Result<SetRun, PaperError> {
     let inputs = collect_inputs(std::slice::from_ref(&set.dir))?;
-    let results: Vec<(String, MissionKpis)> = inputs
+    let results: Vec<_> = inputs
         .par_iter()
         .map(|m| (m.id.clone(), one(params, settings, &m.path)))
         .collect();
@@ -79,7 +90,11 @@ pub fn run_set(
     };
     for (id, r) in results {
         match r {
-            Ok(kpis) => run.missions.push(SetMission { id, kpis }),
+            Ok((kpis, failed)) => {
+                run.failures
+                    .extend(failed.into_iter().map(|(a, e)| (format!("{id} ({a})"), e)));
+                run.missions.push(SetMission { id, kpis });
+            }
             Err(e) => run.failures.push((id, e)),
         }
     }
