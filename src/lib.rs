@@ -24,4 +24,5 @@ pub mod simulate;
 pub mod study;
 #[cfg(feature = "sumo")]
 pub mod sumo;
+pub mod textfile;
 pub mod vehicle;

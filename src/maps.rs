@@ -8,6 +8,16 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::textfile;
+use grid_csv::parse_grid;
+
+mod grid_csv;
+
+/// Largest map file, bytes (16 MiB).
+pub const MAX_MAP_BYTES: u64 = 16 << 20;
+/// Largest number of points on an axis of a measured map.
+pub const MAX_AXIS_POINTS: usize = 10_000;
+
 /// What a map does with a query outside its axes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Extrapolate {
@@ -257,17 +267,45 @@ impl Map2d {
 
     /// Reads a grid CSV: optional `#` comment lines, a header whose first cell
     /// is `speed_radps\torque_nm` followed by the torque axis, then one row per
-    /// speed: the speed followed by one value per torque.
+    /// speed: the speed followed by one value per torque. At most
+    /// [`MAX_MAP_BYTES`] are read; see [`Map2d::from_csv_str`] for the checks.
     pub fn read_csv(
         path: &Path,
         valid: impl Fn(f64) -> bool,
         expected: &str,
     ) -> Result<Self, MapError> {
-        let text = std::fs::read_to_string(path).map_err(|cause| MapError::Io {
+        let io = |cause| MapError::Io {
             file: path.to_path_buf(),
             cause,
+        };
+        let file = std::fs::File::open(path).map_err(io)?;
+        let bytes = textfile::read_limited(file, MAX_MAP_BYTES)
+            .map_err(io)?
+            .ok_or_else(|| MapError::Csv {
+                file: path.to_path_buf(),
+                line: 1,
+                message: format!("the file has more than {MAX_MAP_BYTES} bytes; expected a map"),
+            })?;
+        let text = textfile::decode(&bytes).map_err(|at| MapError::Csv {
+            file: path.to_path_buf(),
+            line: at.line,
+            message: at.to_string(),
         })?;
-        let (speeds, torques, values) = parse_grid(path, &text)?;
+        Self::from_csv_str(path, text, valid, expected)
+    }
+
+    /// Parses grid CSV text (the format of [`Map2d::read_csv`]); `path` names
+    /// the source in messages. Every error names the line: axes must be
+    /// finite, strictly increasing and at most [`MAX_AXIS_POINTS`] long,
+    /// every row must have one value per torque, and every value must be
+    /// finite and satisfy `valid` (described by `expected`).
+    pub fn from_csv_str(
+        path: &Path,
+        text: &str,
+        valid: impl Fn(f64) -> bool,
+        expected: &str,
+    ) -> Result<Self, MapError> {
+        let (speeds, torques, values) = parse_grid(path, text, &valid, expected)?;
         Self::new(
             &path.display().to_string(),
             speeds,
@@ -293,65 +331,6 @@ impl Map2d {
             s.push('\n');
         }
         s
-    }
-}
-
-type Grid = (Vec<f64>, Vec<f64>, Vec<f64>);
-
-fn parse_grid(path: &Path, text: &str) -> Result<Grid, MapError> {
-    let err = |line: usize, message: String| MapError::Csv {
-        file: path.to_path_buf(),
-        line,
-        message,
-    };
-    let mut rows = text
-        .lines()
-        .enumerate()
-        .map(|(i, l)| (i + 1, l.trim()))
-        .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
-    let (hline, header) = rows.next().ok_or_else(|| {
-        err(
-            1,
-            "the file has no header; expected `speed_radps\\torque_nm,T1,T2,...`".into(),
-        )
-    })?;
-    let mut cells = header.split(',');
-    let corner = cells.next().unwrap_or("").trim();
-    if corner != "speed_radps\\torque_nm" {
-        return Err(err(
-            hline,
-            format!("first header cell is `{corner}`; expected `speed_radps\\torque_nm` (rows: speed in rad/s, columns: torque in Nm)"),
-        ));
-    }
-    let torques = cells
-        .map(|c| parse_cell(c, hline, "torque axis").map_err(|m| err(hline, m)))
-        .collect::<Result<Vec<_>, _>>()?;
-    let (mut speeds, mut values) = (Vec::new(), Vec::new());
-    for (line, row) in rows {
-        let cells: Vec<&str> = row.split(',').collect();
-        if cells.len() != torques.len() + 1 {
-            return Err(err(
-                line,
-                format!(
-                    "found {} cells; expected {} (a speed and one value per torque column)",
-                    cells.len(),
-                    torques.len() + 1
-                ),
-            ));
-        }
-        speeds.push(parse_cell(cells[0], line, "speed").map_err(|m| err(line, m))?);
-        for c in &cells[1..] {
-            values.push(parse_cell(c, line, "value").map_err(|m| err(line, m))?);
-        }
-    }
-    Ok((speeds, torques, values))
-}
-
-fn parse_cell(cell: &str, _line: usize, what: &str) -> Result<f64, String> {
-    let c = cell.trim();
-    match c.parse::<f64>() {
-        Ok(v) if v.is_finite() => Ok(v),
-        _ => Err(format!("{what} `{c}` is not a finite number")),
     }
 }
 
@@ -400,41 +379,6 @@ mod tests {
         assert!((m.eval(150.0, 20.0).unwrap() - 360.0).abs() < 1e-9);
         assert!(m.eval(250.0, 20.0).is_none());
         assert!(m.eval(150.0, -1.0).is_none());
-    }
-
-    #[test]
-    fn map_csv_errors_name_line_and_value() {
-        let dir = tempfile::tempdir().unwrap();
-        let p = dir.path().join("fuel.csv");
-        std::fs::write(
-            &p,
-            "speed_radps\\torque_nm,0,100\n100,0.1,0.5\n200,0.2,abc\n",
-        )
-        .unwrap();
-        let e = Map2d::read_csv(&p, |v| v >= 0.0, "non-negative")
-            .unwrap_err()
-            .to_string();
-        assert!(e.contains("fuel.csv line 3") && e.contains("`abc`"), "{e}");
-        std::fs::write(&p, "speed,0,100\n").unwrap();
-        let e = Map2d::read_csv(&p, |v| v >= 0.0, "non-negative")
-            .unwrap_err()
-            .to_string();
-        assert!(
-            e.contains("line 1") && e.contains("speed_radps\\torque_nm"),
-            "{e}"
-        );
-        std::fs::write(
-            &p,
-            "speed_radps\\torque_nm,0,100\n100,0.1,-0.5\n200,0.2,0.3\n",
-        )
-        .unwrap();
-        let e = Map2d::read_csv(&p, |v| v >= 0.0, "a non-negative fuel rate in g/s")
-            .unwrap_err()
-            .to_string();
-        assert!(
-            e.contains("-0.5") && e.contains("non-negative fuel rate"),
-            "{e}"
-        );
     }
 
     #[test]

@@ -1,34 +1,44 @@
-//! Cycle files as text: at most [`MAX_FILE_BYTES`] bytes, UTF-8 (else the
-//! line and byte of the first bad byte are named), lines ending in LF, CRLF or
-//! a lone CR (old Mac files), all three counting as one line break.
+//! Text input files (cycles, maps): read at most a given number of bytes, as
+//! UTF-8 (else the line and byte of the first bad byte are named), split
+//! into lines ending in LF, CRLF or a lone CR (old Mac files), all three
+//! counting as one line break.
 
 use std::io::Read;
 
-use super::error::CycleError;
-use super::units::MAX_FILE_BYTES;
-
-/// Reads at most [`MAX_FILE_BYTES`] bytes; more is an error, so a huge or
-/// endless stream never fills memory.
-pub(super) fn read_limited<R: Read>(source_name: &str, reader: R) -> Result<Vec<u8>, CycleError> {
+/// Reads at most `limit` bytes; `Ok(None)` when the input is longer, so a
+/// huge or endless stream never fills memory.
+pub(crate) fn read_limited<R: Read>(reader: R, limit: u64) -> std::io::Result<Option<Vec<u8>>> {
     let mut bytes = Vec::new();
-    reader
-        .take(MAX_FILE_BYTES + 1)
-        .read_to_end(&mut bytes)
-        .map_err(|cause| CycleError::Io {
-            path: source_name.to_string(),
-            cause,
-        })?;
-    if bytes.len() as u64 > MAX_FILE_BYTES {
-        return Err(CycleError::TooLarge {
-            source_name: source_name.to_string(),
-        });
-    }
-    Ok(bytes)
+    reader.take(limit + 1).read_to_end(&mut bytes)?;
+    Ok((bytes.len() as u64 <= limit).then_some(bytes))
 }
 
-/// The bytes as UTF-8 text, or an error naming the line, the byte in the
-/// line and the file offset of the first byte that is not UTF-8.
-pub(super) fn decode<'a>(source_name: &str, bytes: &'a [u8]) -> Result<&'a str, CycleError> {
+/// Where the first byte that is not UTF-8 is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct BadByte {
+    /// 1-based line.
+    pub line: usize,
+    /// 1-based byte position in that line.
+    pub column: usize,
+    /// 0-based byte offset in the input.
+    pub offset: usize,
+    /// The byte.
+    pub byte: u8,
+}
+
+impl std::fmt::Display for BadByte {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "line {}, byte {} of the line (byte offset {} of the file): 0x{:02x} is not \
+             valid UTF-8; expected UTF-8 text",
+            self.line, self.column, self.offset, self.byte
+        )
+    }
+}
+
+/// The bytes as UTF-8 text, or where the first bad byte is.
+pub(crate) fn decode(bytes: &[u8]) -> Result<&str, BadByte> {
     std::str::from_utf8(bytes).map_err(|e| {
         let offset = e.valid_up_to();
         let before = &bytes[..offset];
@@ -40,8 +50,7 @@ pub(super) fn decode<'a>(source_name: &str, bytes: &'a [u8]) -> Result<&'a str, 
             .iter()
             .rposition(|&b| b == b'\n' || b == b'\r')
             .map_or(0, |p| p + 1);
-        CycleError::NotUtf8 {
-            source_name: source_name.to_string(),
+        BadByte {
             line: breaks + 1,
             column: offset - line_start + 1,
             offset,
@@ -52,12 +61,12 @@ pub(super) fn decode<'a>(source_name: &str, bytes: &'a [u8]) -> Result<&'a str, 
 
 /// The lines of `text` without their line ends (LF, CRLF or CR); like
 /// [`str::lines`], a final line end does not start another line.
-pub(super) fn lines(text: &str) -> Lines<'_> {
+pub(crate) fn lines(text: &str) -> Lines<'_> {
     Lines { rest: text }
 }
 
 /// Iterator of [`lines`].
-pub(super) struct Lines<'a> {
+pub(crate) struct Lines<'a> {
     rest: &'a str,
 }
 
@@ -96,22 +105,21 @@ mod tests {
 
     #[test]
     fn bad_byte_is_located_by_line_and_offset() {
-        let e = decode("f.csv", b"time_s\r\n0,1\r1,\xff2\n").unwrap_err();
+        let e = decode(b"time_s\r\n0,1\r1,\xff2\n").unwrap_err();
         assert_eq!(
             e.to_string(),
-            "f.csv line 3, byte 3 of the line (byte offset 14 of the file): 0xff is not \
+            "line 3, byte 3 of the line (byte offset 14 of the file): 0xff is not \
              valid UTF-8; expected UTF-8 text"
         );
-        let e = decode("f.csv", b"ab\n\xc3").unwrap_err();
-        assert!(e.to_string().contains("line 2, byte 1"), "{e}");
-        let e = decode("f.csv", b"\xfe").unwrap_err();
-        assert!(e.to_string().contains("line 1, byte 1"), "{e}");
+        let e = decode(b"ab\n\xc3").unwrap_err();
+        assert_eq!((e.line, e.column), (2, 1));
+        let e = decode(b"\xfe").unwrap_err();
+        assert_eq!((e.line, e.column, e.offset), (1, 1, 0));
     }
 
     #[test]
     fn a_stream_over_the_limit_is_refused_without_reading_it_all() {
-        let endless = std::io::repeat(b'0');
-        let e = read_limited("big.csv", endless).unwrap_err();
-        assert!(e.to_string().contains("big.csv") && e.to_string().contains("64 MiB"));
+        assert_eq!(read_limited(std::io::repeat(b'0'), 1 << 20).unwrap(), None);
+        assert_eq!(read_limited(&b"abc"[..], 3).unwrap(), Some(b"abc".to_vec()));
     }
 }

@@ -12,10 +12,10 @@ use std::io::Read;
 use std::path::Path;
 
 use super::error::{CycleError, Location};
-use super::text;
-use super::units::{SpeedUnit, MAX_COLUMNS, MAX_METADATA, MAX_SAMPLES};
+use super::units::{SpeedUnit, MAX_COLUMNS, MAX_FILE_BYTES, MAX_METADATA, MAX_SAMPLES};
 use super::validate::{self, Columns, ProfileKind};
 use super::Cycle;
+use crate::textfile;
 
 const TIME: &str = "time_s";
 /// Starts of column names (lower case) that look like a road profile; one of
@@ -52,11 +52,22 @@ impl Cycle {
 
     /// Reads and validates a cycle CSV from `reader`. `source_name` appears in
     /// every error message; its file stem becomes the cycle name. At most
-    /// [`MAX_FILE_BYTES`](super::units::MAX_FILE_BYTES) are read, so memory
+    /// [`MAX_FILE_BYTES`] are read, so memory
     /// stays bounded whatever the input.
     pub fn from_reader<R: Read>(source_name: &str, reader: R) -> Result<Cycle, CycleError> {
-        let bytes = text::read_limited(source_name, reader)?;
-        parse(source_name, text::decode(source_name, &bytes)?)
+        let bytes = textfile::read_limited(reader, MAX_FILE_BYTES)
+            .map_err(|cause| CycleError::Io {
+                path: source_name.to_string(),
+                cause,
+            })?
+            .ok_or_else(|| CycleError::TooLarge {
+                source_name: source_name.to_string(),
+            })?;
+        let text = textfile::decode(&bytes).map_err(|at| CycleError::NotUtf8 {
+            source_name: source_name.to_string(),
+            at,
+        })?;
+        parse(source_name, text)
     }
 
     /// Writes the cycle as CSV (see [`Cycle::to_csv_string`]).
@@ -113,7 +124,7 @@ fn parse(source_name: &str, text: &str) -> Result<Cycle, CycleError> {
         speed: Vec::new(),
         profile: Vec::new(),
     };
-    for (index, line) in text::lines(text).enumerate() {
+    for (index, line) in textfile::lines(text).enumerate() {
         let line_no = index + 1;
         let trimmed = line.trim();
         if trimmed.is_empty() {

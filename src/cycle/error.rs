@@ -56,21 +56,12 @@ pub enum CycleError {
         source_name: String,
     },
     /// The file is not UTF-8 text.
-    #[error(
-        "{source_name} line {line}, byte {column} of the line (byte offset {offset} of the \
-         file): 0x{byte:02x} is not valid UTF-8; expected UTF-8 text"
-    )]
+    #[error("{source_name} {at}")]
     NotUtf8 {
         /// File (or stream) name.
         source_name: String,
-        /// 1-based line of the bad byte.
-        line: usize,
-        /// 1-based byte position in that line.
-        column: usize,
-        /// 0-based byte offset in the file.
-        offset: usize,
-        /// The first byte that is not UTF-8.
-        byte: u8,
+        /// Where the first bad byte is.
+        at: crate::textfile::BadByte,
     },
     /// The header has more columns than a cycle file can have.
     #[error("{at}: found {found} columns; expected at most {}", MAX_COLUMNS)]

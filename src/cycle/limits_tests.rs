@@ -98,7 +98,7 @@ fn cr_only_line_ends_read_like_lf() {
 #[test]
 fn non_utf8_names_line_and_byte() {
     let err = Cycle::from_reader(FILE, &b"time_s,speed_mps\n0,10\n1,1\xff0\n"[..]).unwrap_err();
-    assert!(matches!(err, CycleError::NotUtf8 { line: 3, .. }));
+    assert!(matches!(&err, CycleError::NotUtf8 { at, .. } if at.line == 3));
     assert_parts(
         &err.to_string(),
         &[FILE, "line 3, byte 4 of the line", "byte offset 25", "0xff"],

@@ -18,7 +18,6 @@ mod pyfmt;
 mod resample;
 pub mod standard;
 mod stops;
-mod text;
 mod units;
 pub mod validate;
 
