@@ -2,7 +2,7 @@
 //! previous `h2hev paper --out`), for the before → after table.
 
 use super::*;
-use crate::report::tables::{Cell, Column, Table};
+use crate::report::tables::{Cell, Table};
 use crate::vehicle::Arch;
 use std::collections::HashMap;
 use std::path::Path;
@@ -72,16 +72,6 @@ impl Before {
             b.comparisons.insert(name, num(&r, "ours_pct"));
         }
         Ok(b)
-    }
-}
-
-fn col(name: &str, csv: &str, numeric: bool) -> Column {
-    Column {
-        md: name.into(),
-        tex: name.into(),
-        csv: csv.into(),
-        csv_only: false,
-        numeric,
     }
 }
 

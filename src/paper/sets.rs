@@ -11,7 +11,7 @@ use crate::cycle::Cycle;
 use crate::evaluate::{evaluate_arch, Settings};
 use crate::kpi::Kpis;
 use crate::mission::Mission;
-use crate::report::tables::{summarize, Cell, Column, Summary, Table};
+use crate::report::tables::{summarize, Cell, Summary, Table};
 use crate::simulate::simulate_base;
 use crate::study::collect_inputs;
 use crate::vehicle::{Arch, VehicleParams};
@@ -136,16 +136,6 @@ fn spread(s: &Summary) -> String {
         s.p5 * 100.0,
         s.p95 * 100.0
     )
-}
-
-fn col(name: &str, csv: &str, numeric: bool) -> Column {
-    Column {
-        md: name.into(),
-        tex: name.into(),
-        csv: csv.into(),
-        csv_only: false,
-        numeric,
-    }
 }
 
 /// The distribution table: one row per set and hybrid.

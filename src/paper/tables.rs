@@ -4,7 +4,8 @@ use super::*;
 use crate::report::tables::{Cell, Column, Table};
 use crate::vehicle::Arch;
 
-fn col(md: &str, csv: &str, numeric: bool) -> Column {
+/// A column whose Markdown and LaTeX heading is `md`.
+pub(super) fn col(md: &str, csv: &str, numeric: bool) -> Column {
     Column {
         md: md.into(),
         tex: md.into(),
