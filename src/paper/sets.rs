@@ -50,13 +50,13 @@ pub struct SetRun {
     pub failures: Vec<(String, String)>,
 }
 
+/// One mission's KPIs per hybrid that could drive it, and why the others
+/// could not.
+type Evaluated = (Vec<(Arch, Kpis)>, Vec<(Arch, String)>);
+
 /// The KPIs of one mission per hybrid that could drive it, and why the
 /// others could not (or why the mission itself failed).
-fn one(
-    params: &VehicleParams,
-    settings: &Settings,
-    path: &Path,
-) -> Result<(Vec<(Arch, Kpis)>, Vec<(Arch, String)>), String> {
+fn one(params: &VehicleParams, settings: &Settings, path: &Path) -> Result<Evaluated, String> {
     let cycle = Cycle::read_csv(path).map_err(|e| e.to_string())?;
     let mission = Mission::from_cycle(&cycle, &settings.grade()).map_err(|e| e.to_string())?;
     let base = simulate_base(params, &mission).map_err(|e| e.to_string())?;
