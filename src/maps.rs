@@ -289,7 +289,7 @@ impl Map2d {
         let text = textfile::decode(&bytes).map_err(|at| MapError::Csv {
             file: path.to_path_buf(),
             line: at.line,
-            message: at.to_string(),
+            message: at.detail(),
         })?;
         Self::from_csv_str(path, text, valid, expected)
     }

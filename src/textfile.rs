@@ -26,14 +26,21 @@ pub struct BadByte {
     pub byte: u8,
 }
 
+impl BadByte {
+    /// The message without the line: `byte 3 of the line (byte offset 14 of
+    /// the file): 0xff is not valid UTF-8; expected UTF-8 text`.
+    pub fn detail(&self) -> String {
+        format!(
+            "byte {} of the line (byte offset {} of the file): 0x{:02x} is not valid UTF-8; \
+             expected UTF-8 text",
+            self.column, self.offset, self.byte
+        )
+    }
+}
+
 impl std::fmt::Display for BadByte {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "line {}, byte {} of the line (byte offset {} of the file): 0x{:02x} is not \
-             valid UTF-8; expected UTF-8 text",
-            self.line, self.column, self.offset, self.byte
-        )
+        write!(f, "line {}, {}", self.line, self.detail())
     }
 }
 
