@@ -12,6 +12,9 @@ use crate::components::{
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
+/// Largest vehicle parameter file, bytes (1 MiB; the defaults take 3 KB).
+pub const MAX_VEHICLE_FILE_BYTES: u64 = 1 << 20;
+
 /// Vehicle masses per architecture (paper Table 1), kg.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -146,13 +149,29 @@ impl VehicleParams {
     }
 
     /// Loads and validates a parameter file.
+    /// At most [`MAX_VEHICLE_FILE_BYTES`] are read; a byte that is not UTF-8
+    /// is named by its line and offset.
     pub fn load(path: &Path) -> Result<Self, ParamsError> {
-        let text = std::fs::read_to_string(path).map_err(|cause| ParamsError::Io {
+        let io = |cause| ParamsError::Io {
             file: path.to_path_buf(),
             cause,
-        })?;
+        };
+        let toml = |message: String| ParamsError::Toml {
+            file: path.to_path_buf(),
+            message,
+        };
+        let file = std::fs::File::open(path).map_err(io)?;
+        let bytes = crate::textfile::read_limited(file, MAX_VEHICLE_FILE_BYTES)
+            .map_err(io)?
+            .ok_or_else(|| {
+                toml(format!(
+                    "the file has more than {MAX_VEHICLE_FILE_BYTES} bytes; expected a \
+                     parameter file"
+                ))
+            })?;
+        let text = crate::textfile::decode(&bytes).map_err(|at| toml(at.to_string()))?;
         let base = path.parent().unwrap_or(Path::new("."));
-        Self::from_toml_str(&text, path, base)
+        Self::from_toml_str(text, path, base)
     }
 
     /// The parameter set as TOML text (what `h2hev vehicle dump` prints).
@@ -366,6 +385,18 @@ mod tests {
         p.driveline.generator_ratio = -2.4;
         let m = p.validate().unwrap_err().to_string();
         assert!(m.contains("driveline.generator_ratio = -2.4"), "{m}");
+    }
+
+    #[test]
+    fn a_file_that_is_not_utf8_or_too_large_is_named() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("v.toml");
+        std::fs::write(&p, b"[road]\nrolling_resistance = 0.0\xff1\n").unwrap();
+        let m = VehicleParams::load(&p).unwrap_err().to_string();
+        assert!(m.contains("v.toml") && m.contains("line 2, byte 25"), "{m}");
+        std::fs::write(&p, vec![b'#'; (MAX_VEHICLE_FILE_BYTES + 1) as usize]).unwrap();
+        let m = VehicleParams::load(&p).unwrap_err().to_string();
+        assert!(m.contains("more than 1048576 bytes"), "{m}");
     }
 
     #[test]
