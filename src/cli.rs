@@ -145,6 +145,11 @@ pub struct GridArgs {
 #[derive(Args, Debug)]
 pub struct MissionArgs {
     /// Cycle CSV files.
+    ///
+    /// Limits (README "Formats"): at most 64 MiB and 1e6 samples, steps of at
+    /// most 60 s (shorter gaps are interpolated linearly), at most 24 h, speed
+    /// in [0, 250] km/h, altitude in [-1000, 9000] m or |grade| <= 100 %, at
+    /// least 1 m driven.
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
     /// Print JSON instead of a table.
@@ -199,6 +204,11 @@ pub struct SimulateArgs {
 #[derive(Args, Debug)]
 pub struct FrontArgs {
     /// Cycle CSV file.
+    ///
+    /// Limits (README "Formats"): at most 64 MiB and 1e6 samples, steps of at
+    /// most 60 s (shorter gaps are interpolated linearly), at most 24 h, speed
+    /// in [0, 250] km/h, altitude in [-1000, 9000] m or |grade| <= 100 %, at
+    /// least 1 m driven.
     pub file: PathBuf,
     /// Architecture: mixed, series, parallel or all.
     #[arg(long, default_value = "all")]
