@@ -10,13 +10,14 @@ use super::rows::{
 };
 use super::shard::Shard;
 use super::{write_atomic, StudyError};
-use crate::cycle::Cycle;
+use crate::cycle::{Cycle, CycleError, MAX_FILE_BYTES};
 use crate::evaluate::{evaluate_mission, Settings};
 use crate::fsutil::fnv1a64_hex;
 use crate::mission::Mission;
 use crate::pareto::Front;
 use crate::vehicle::{Arch, VehicleParams};
 use rayon::prelude::*;
+use std::panic::AssertUnwindSafe;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -110,8 +111,7 @@ pub fn evaluate_input(
     archs: &[Arch],
     settings: &Settings,
 ) -> Result<MissionOutput, String> {
-    let bytes = std::fs::read(&input.path)
-        .map_err(|e| format!("cannot read {}: {e}", input.path.display()))?;
+    let bytes = read_bounded(&input.path)?;
     let hash = fnv1a64_hex(&bytes);
     let mut cycle = Cycle::from_reader(&input.path.display().to_string(), bytes.as_slice())
         .map_err(|e| e.to_string())?;
@@ -144,6 +144,41 @@ pub fn evaluate_input(
         out.front_data.push((r.arch, r.front));
     }
     Ok(out)
+}
+
+/// The bytes of a cycle file, at most [`MAX_FILE_BYTES`] of them, so that a
+/// worker never holds more than a bounded amount of memory per mission.
+fn read_bounded(path: &Path) -> Result<Vec<u8>, String> {
+    let cannot = |e: std::io::Error| format!("cannot read {}: {e}", path.display());
+    let file = std::fs::File::open(path).map_err(cannot)?;
+    crate::textfile::read_limited(file, MAX_FILE_BYTES)
+        .map_err(cannot)?
+        .ok_or_else(|| {
+            let source_name = path.display().to_string();
+            CycleError::TooLarge { source_name }.to_string()
+        })
+}
+
+/// [`evaluate_input`] with a panic in any code path turned into the
+/// mission's failure, so that one mission never takes the study down.
+fn evaluate_isolated(
+    input: &MissionInput,
+    params: &VehicleParams,
+    archs: &[Arch],
+    settings: &Settings,
+) -> Result<MissionOutput, String> {
+    let run = AssertUnwindSafe(|| evaluate_input(input, params, archs, settings));
+    std::panic::catch_unwind(run).unwrap_or_else(|payload| {
+        let what = payload
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "no message".into());
+        Err(format!(
+            "internal error (a panic: {what}) while evaluating this mission; the other \
+             missions are not affected"
+        ))
+    })
 }
 
 /// Refuses to resume a study that was run with other settings.
@@ -214,7 +249,7 @@ pub fn run_study(
         todo.par_iter()
             .map(|m| {
                 let t0 = Instant::now();
-                let r = evaluate_input(m, &cfg.params, &cfg.archs, &cfg.settings)
+                let r = evaluate_isolated(m, &cfg.params, &cfg.archs, &cfg.settings)
                     .and_then(|out| write_mission(&dir, &m.id, &out).map_err(|e| e.to_string()));
                 if r.is_err() {
                     // A stale result of an earlier input must not survive a failure.
@@ -253,4 +288,44 @@ pub fn run_study(
         rows: rows.len(),
         failures,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn input(dir: &Path, text: &[u8]) -> MissionInput {
+        let path = dir.join("m.csv");
+        std::fs::write(&path, text).unwrap();
+        MissionInput {
+            id: "m".into(),
+            path,
+        }
+    }
+
+    #[test]
+    fn a_panic_in_library_code_becomes_the_missions_failure() {
+        let dir = tempfile::tempdir().unwrap();
+        let m = input(dir.path(), b"time_s,speed_kmh\n0,0\n1,10\n2,20\n3,20\n");
+        // Deserialised without `prepare`: evaluating its engine panics.
+        let unprepared: VehicleParams =
+            toml::from_str(&VehicleParams::default().to_toml_string()).unwrap();
+        let e = evaluate_isolated(&m, &unprepared, &[Arch::Mixed], &Settings::standard())
+            .err()
+            .expect("the panic must be a failure");
+        assert!(
+            e.starts_with("internal error (a panic: Engine::prepare must be called"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn a_cycle_file_is_read_up_to_the_limit_only() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("big.csv");
+        let file = std::fs::File::create(&path).unwrap();
+        file.set_len(MAX_FILE_BYTES + 1).unwrap();
+        let e = read_bounded(&path).unwrap_err();
+        assert!(e.contains("big.csv") && e.contains("64 MiB"), "{e}");
+    }
 }
