@@ -310,9 +310,8 @@ mod tests {
         // Deserialised without `prepare`: evaluating its engine panics.
         let unprepared: VehicleParams =
             toml::from_str(&VehicleParams::default().to_toml_string()).unwrap();
-        let e = evaluate_isolated(&m, &unprepared, &[Arch::Mixed], &Settings::standard())
-            .err()
-            .expect("the panic must be a failure");
+        let e =
+            evaluate_isolated(&m, &unprepared, &[Arch::Mixed], &Settings::standard()).unwrap_err();
         assert!(
             e.starts_with("internal error (a panic: Engine::prepare must be called"),
             "{e}"
