@@ -13,18 +13,38 @@ pub struct FileError {
     pub cause: std::io::Error,
 }
 
-/// Writes `bytes` to `path` atomically (a `.tmp` sibling, then a rename), so
-/// the file is either complete or absent.
+/// Writes `bytes` to `path` atomically and durably, so the file is either
+/// complete or absent, also after a power loss: the bytes go to a sibling
+/// `<name>.<process id>.tmp` (unique per process, so two processes never
+/// share a temporary file), which is flushed to disk (fsync) and renamed
+/// over `path`; then the directory is flushed too, so the rename survives.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), FileError> {
+    use std::io::Write;
     let err = |path: &Path| {
         let path = path.display().to_string();
         move |cause| FileError { path, cause }
     };
     let mut tmp = path.as_os_str().to_owned();
-    tmp.push(".tmp");
+    tmp.push(format!(".{}.tmp", std::process::id()));
     let tmp = PathBuf::from(tmp);
-    std::fs::write(&tmp, bytes).map_err(err(&tmp))?;
-    std::fs::rename(&tmp, path).map_err(err(path))
+    let mut file = std::fs::File::create(&tmp).map_err(err(&tmp))?;
+    file.write_all(bytes).map_err(err(&tmp))?;
+    file.sync_all().map_err(err(&tmp))?;
+    drop(file);
+    std::fs::rename(&tmp, path).map_err(err(path))?;
+    sync_dir(path).map_err(err(path))
+}
+
+/// Flushes the directory holding `path` (where directories can be opened).
+fn sync_dir(path: &Path) -> std::io::Result<()> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    if cfg!(unix) {
+        std::fs::File::open(dir)?.sync_all()?;
+    }
+    Ok(())
 }
 
 /// FNV-1a 64-bit hash (offset basis 0xcbf29ce484222325, prime 0x100000001b3)
@@ -58,8 +78,10 @@ mod tests {
         let p = dir.path().join("a.csv");
         write_atomic(&p, b"x\n").unwrap();
         assert_eq!(std::fs::read(&p).unwrap(), b"x\n");
-        assert!(!dir.path().join("a.csv.tmp").exists());
+        let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
+        assert_eq!(names.len(), 1, "{names:?}");
         let e = write_atomic(&dir.path().join("no/such/b.csv"), b"").unwrap_err();
-        assert!(e.to_string().contains("b.csv.tmp"), "{e}");
+        let tmp = format!("b.csv.{}.tmp", std::process::id());
+        assert!(e.to_string().contains(&tmp), "{e}");
     }
 }
