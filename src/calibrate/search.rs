@@ -92,13 +92,15 @@ impl<'a> Problem<'a> {
     /// The result at `x` on the search grid: from the log, or evaluated and logged.
     pub fn point(&self, x: &[f64]) -> Result<PointResult, CalibrateError> {
         let grid = &self.eval.spec.search.grid;
-        if let Some(p) = self.log.lookup(Phase::Search, grid, x) {
-            return Ok(p);
-        }
-        let p = self.eval.evaluate(x, grid);
-        self.log.record(Phase::Search, grid, &p)?;
-        (self.progress)(Phase::Search, &p);
-        Ok(p)
+        let mut one = evaluate_all(
+            self.eval,
+            self.log,
+            Phase::Search,
+            grid,
+            &[x.to_vec()],
+            self.progress,
+        )?;
+        Ok(one.remove(0))
     }
 }
 
