@@ -308,9 +308,9 @@ pub enum PlotCommand {
         /// Mission id.
         #[arg(long)]
         mission: String,
-        /// Output SVG (default: <dir>/plots/<mission>_tradeoff.svg).
+        /// Output SVG (required: nothing is written into the study folder).
         #[arg(long)]
-        out: Option<PathBuf>,
+        out: PathBuf,
     },
     /// KPI histograms and ΔH2 against mission features for study folders.
     Study {

@@ -14,6 +14,7 @@ pub mod rde;
 use crate::components::Road;
 use crate::cycle::{count_stops, STANDSTILL_MPS};
 use crate::cycle::{Cycle, CycleError, GradeOptions, GradeProfile};
+use rde::{RURAL_MAX_KMH, URBAN_MAX_KMH};
 use serde::Serialize;
 
 /// Kinematics of one stage.
@@ -89,9 +90,9 @@ pub struct Features {
     pub altitude_despiked: usize,
     /// Relative positive acceleration RPA = Σ v̄·a⁺·Δt / distance, m/s².
     pub rpa_mps2: f64,
-    /// Distance share at v̄ ≤ 60 km/h.
+    /// Distance share at v̄ ≤ 60 km/h ([`URBAN_MAX_KMH`]).
     pub urban_share: f64,
-    /// Distance share at 60 < v̄ ≤ 90 km/h.
+    /// Distance share at 60 < v̄ ≤ 90 km/h ([`RURAL_MAX_KMH`]).
     pub rural_share: f64,
     /// Distance share at v̄ > 90 km/h.
     pub motorway_share: f64,
@@ -197,9 +198,9 @@ impl Features {
                 .map(|s| s.speed_mps * s.accel_mps2.max(0.0))
                 .sum::<f64>()
                 / distance_m.max(1e-9),
-            urban_share: share(-1.0, 60.0),
-            rural_share: share(60.0, 90.0),
-            motorway_share: share(90.0, f64::INFINITY),
+            urban_share: share(-1.0, URBAN_MAX_KMH),
+            rural_share: share(URBAN_MAX_KMH, RURAL_MAX_KMH),
+            motorway_share: share(RURAL_MAX_KMH, f64::INFINITY),
         }
     }
 }

@@ -247,11 +247,12 @@ fn stage(
     let mut gear = scheduled;
     let (w_in, w_e, t_in, t_e) = loop {
         let w_in = w_w * d.gearbox_total_ratio(gear);
-        let w_e = w_in.max(e.speed_min_radps);
+        let w_e = w_in.max(e.spec().speed_min_radps);
         let t_in = t_req / (d.gearbox_total_ratio(gear) * d.gearbox_total_efficiency());
         let t_e = t_in + p_alt / w_e;
         let fits = e.max_torque(w_e).is_some_and(|t_max| t_e <= t_max);
-        let lower_fits = gear > 0 && w_w * d.gearbox_total_ratio(gear - 1) <= e.speed_max_radps;
+        let lower_fits =
+            gear > 0 && w_w * d.gearbox_total_ratio(gear - 1) <= e.spec().speed_max_radps;
         if fits || !lower_fits {
             break (w_in, w_e, t_in, t_e);
         }
@@ -261,7 +262,7 @@ fn stage(
         mission: mission.name.clone(),
         time_s: row.time_s,
         required: w_e,
-        available: e.speed_max_radps,
+        available: e.spec().speed_max_radps,
         gear: gear + 1,
     };
     let t_max = e.max_torque(w_e).ok_or_else(err_speed)?;
@@ -288,7 +289,7 @@ fn stage(
             (h2, nox),
         ));
     }
-    energy.fuel_j += h2 * 1e-3 * e.lower_heating_value_jpkg * dt;
+    energy.fuel_j += h2 * 1e-3 * e.spec().lower_heating_value_jpkg * dt;
     energy.engine_j += w_e * t_e * dt;
     energy.wheel_positive_j += wheel_w * dt;
     energy.driveline_loss_j += (w_in * t_in - wheel_w) * dt;

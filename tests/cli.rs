@@ -48,6 +48,22 @@ fn success_json(cmd: &mut Command) -> serde_json::Value {
 }
 
 #[test]
+fn usage_errors_and_input_errors_have_distinct_exit_codes() {
+    let usage = h2hev()
+        .args(["front", "--no-such-option"])
+        .assert()
+        .code(64);
+    let text = String::from_utf8_lossy(&usage.get_output().stderr).to_string();
+    assert!(text.contains("--no-such-option"), "{text}");
+    h2hev()
+        .args(["front", "no/such/cycle.csv"])
+        .assert()
+        .code(2)
+        .stderr(contains("no/such/cycle.csv"));
+    h2hev().args(["front", "--help"]).assert().code(0);
+}
+
+#[test]
 fn standard_cycles_are_written_deterministically() {
     let (a, b) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
     for d in [&a, &b] {

@@ -55,7 +55,7 @@ fn base_energy_balance_closes_per_step_and_in_total() {
                 .engine
                 .efficiency(r.engine_speed_radps, r.engine_torque_nm)
                 .unwrap();
-            let fuel_w = r.h2_gps * 1e-3 * p.engine.lower_heating_value_jpkg;
+            let fuel_w = r.h2_gps * 1e-3 * p.engine.spec().lower_heating_value_jpkg;
             assert!(
                 (fuel_w * eta - r.engine_speed_radps * r.engine_torque_nm).abs() < 1e-6 * fuel_w
             );

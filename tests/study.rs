@@ -466,6 +466,26 @@ fn plots_of_a_study_are_written() {
         let svg = read(&plots.join(f));
         assert!(svg.starts_with("<svg") && svg.contains("</svg>"), "{f}");
     }
+    let one = plots.join("m02.svg");
+    h2hev()
+        .args(["plot", "front"])
+        .arg(&out)
+        .args(["--mission", "m02", "--out"])
+        .arg(&one)
+        .assert()
+        .success();
+    assert!(read(&one).contains("</svg>"));
+    assert!(
+        !out.join("plots").exists(),
+        "plot front writes only to --out, never into the study folder"
+    );
+    h2hev()
+        .args(["plot", "front"])
+        .arg(&out)
+        .args(["--mission", "m02"])
+        .assert()
+        .failure()
+        .stderr(contains("--out"));
     let eng = plots.join("engine.svg");
     h2hev()
         .args(["plot", "engine"])

@@ -92,8 +92,8 @@ fn torques(e: &Engine, speed: f64) -> impl Iterator<Item = f64> {
 /// Largest brake efficiency over a 5 rad/s × 0.5 Nm scan, and its speed.
 fn peak_efficiency(e: &Engine) -> (f64, f64) {
     let mut best = (f64::NAN, f64::NAN);
-    let mut w = e.speed_min_radps;
-    while w <= e.speed_max_radps {
+    let mut w = e.spec().speed_min_radps;
+    while w <= e.spec().speed_max_radps {
         for t in torques(e, w) {
             if let Some(eta) = e.efficiency(w, t) {
                 if best.0.is_nan() || eta > best.0 {
@@ -120,8 +120,8 @@ fn best_torque_at(e: &Engine, speed: f64) -> f64 {
 
 fn peak_power_w(e: &Engine) -> f64 {
     let mut best = 0.0_f64;
-    let mut w = e.speed_min_radps;
-    while w <= e.speed_max_radps {
+    let mut w = e.spec().speed_min_radps;
+    while w <= e.spec().speed_max_radps {
         best = best.max(w * e.max_torque(w).unwrap_or(0.0));
         w += 1.0;
     }

@@ -77,7 +77,7 @@ fn scale(v: &mut toml::Value, factor: f64, key: &str) -> Result<(), String> {
 /// Checks that every key exists and is numeric; returns each parameter's
 /// value in `base` (1 for `scale`), the default start of the search.
 pub fn base_values(base: &VehicleParams, parameters: &[Parameter]) -> Result<Vec<f64>, String> {
-    let mut root = toml::Value::try_from(base).map_err(|e| e.to_string())?;
+    let mut root = toml::Value::try_from(base.spec()).map_err(|e| e.to_string())?;
     parameters
         .iter()
         .map(|p| {
@@ -98,7 +98,7 @@ pub fn apply(
     parameters: &[Parameter],
     x: &[f64],
 ) -> Result<VehicleParams, String> {
-    let mut root = toml::Value::try_from(base).map_err(|e| e.to_string())?;
+    let mut root = toml::Value::try_from(base.spec()).map_err(|e| e.to_string())?;
     for (p, &value) in parameters.iter().zip(x) {
         let v = lookup(&mut root, &p.key)?;
         match p.mode {
@@ -137,11 +137,11 @@ mod tests {
             par("driveline.upshift_speeds_kmh", Mode::Scale),
         ];
         let starts = base_values(&base, &ps).unwrap();
-        assert!((starts[0] - base.engine.rich_efficiency_penalty).abs() < 1e-12);
+        assert!((starts[0] - base.engine.spec().rich_efficiency_penalty).abs() < 1e-12);
         assert!((starts[2] - 1.0).abs() < 1e-12);
         let p = apply(&base, Path::new("."), &ps, &[0.2, 90.0, 1.1]).unwrap();
-        assert!((p.engine.rich_efficiency_penalty - 0.2).abs() < 1e-12);
-        assert!((p.engine.iso_torque_nm[4] - 90.0).abs() < 1e-12);
+        assert!((p.engine.spec().rich_efficiency_penalty - 0.2).abs() < 1e-12);
+        assert!((p.engine.spec().iso_torque_nm[4] - 90.0).abs() < 1e-12);
         for (a, b) in p
             .driveline
             .upshift_speeds_kmh

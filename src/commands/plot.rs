@@ -18,8 +18,6 @@ pub fn run(c: PlotCommand) -> Result<ExitCode> {
     match c {
         PlotCommand::Front { dir, mission, out } => {
             let rows = read_rows(&StudyDir(dir.clone()).missions()).unwrap_or_default();
-            let out =
-                out.unwrap_or_else(|| dir.join("plots").join(format!("{mission}_tradeoff.svg")));
             plot_mission(&dir, &mission, &rows, &out)?;
             eprintln!("wrote {}", out.display());
         }

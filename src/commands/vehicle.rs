@@ -25,7 +25,7 @@ pub fn run(c: VehicleCommand) -> Result<ExitCode> {
                 p.masses.parallel_kg,
                 p.masses.series_kg,
                 p.masses.mixed_kg,
-                p.engine.rated_power_w / 1e3,
+                p.engine.spec().rated_power_w / 1e3,
                 p.battery.capacity_ah
             );
         }

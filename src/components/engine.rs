@@ -2,80 +2,16 @@
 //! efficiency, air/fuel ratio λ, H2 consumption and engine-out NOx.
 
 use super::engine_checks::{read_fuel_map, read_nox_map};
-use super::ParamError;
+use super::{EngineSpec, ParamError};
 use crate::maps::{Extrapolate, Map1d, Map2d, MapError};
-use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-/// Engine parameters; measured fuel and NOx maps may replace the analytic laws.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Engine {
-    /// Lowest firing speed ω_e,min, rad/s.
-    pub speed_min_radps: f64,
-    /// Highest speed ω_e,max, rad/s.
-    pub speed_max_radps: f64,
-    /// Full-load curve breakpoints: speed, rad/s.
-    pub full_load_speed_radps: Vec<f64>,
-    /// Full-load curve breakpoints: torque, Nm.
-    pub full_load_torque_nm: Vec<f64>,
-    /// Rated power P_max; T_max(ω) ≤ P_max/ω, W.
-    pub rated_power_w: f64,
-    /// H2 lower heating value H_l, J/kg.
-    pub lower_heating_value_jpkg: f64,
-    /// Stoichiometric air/fuel mass ratio.
-    pub stoich_air_fuel: f64,
-    /// Friction T_fr = c0 + c1·ω + c2·ω² (Nm): [c0, c1, c2].
-    #[serde(deserialize_with = "super::checks::exact_array")]
-    pub friction_coeffs: [f64; 3],
-    /// Pumping torque T_pump = p0·max(0, 1 − T/T_p): p0, Nm.
-    pub pumping_torque_nm: f64,
-    /// Pumping torque load scale T_p, Nm.
-    pub pumping_load_nm: f64,
-    /// Willans efficiency e(ω) = e0 − s_hi·max(0, ω − ω_hi) − s_lo·max(0, ω_lo − ω): e0.
-    pub willans_peak: f64,
-    /// s_hi, 1/(rad/s).
-    pub willans_high_slope: f64,
-    /// ω_hi, rad/s.
-    pub willans_high_knee_radps: f64,
-    /// s_lo, 1/(rad/s).
-    pub willans_low_slope: f64,
-    /// ω_lo, rad/s.
-    pub willans_low_knee_radps: f64,
-    /// Ultra-lean iso-line T_iso(ω) breakpoints: speed, rad/s.
-    pub iso_speed_radps: Vec<f64>,
-    /// Ultra-lean iso-line T_iso(ω) breakpoints: torque, Nm.
-    pub iso_torque_nm: Vec<f64>,
-    /// λ on the iso-line (2.4).
-    pub lambda_iso: f64,
-    /// λ rise from the iso-line to zero load (0.8).
-    pub lambda_lean_span: f64,
-    /// λ at full load (2.0).
-    pub lambda_full_load: f64,
-    /// Drop of the λ floor from the iso-line to full load (0.2).
-    pub lambda_rich_drop: f64,
-    /// Efficiency penalty per unit λ below λ_iso (0.08).
-    pub rich_efficiency_penalty: f64,
-    /// NOx law x = min(x_ref·exp(−k·(λ − λ_ref)), x_max): x_ref, ppm.
-    pub nox_ref_ppm: f64,
-    /// k.
-    pub nox_exp_coeff: f64,
-    /// λ_ref.
-    pub nox_lambda_ref: f64,
-    /// x_max, ppm.
-    pub nox_max_ppm: f64,
-    /// Optional measured H2 map (g/s over rad/s × Nm), path relative to the parameter file.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub fuel_map_csv: Option<PathBuf>,
-    /// Optional measured NOx map (mg/s over rad/s × Nm), path relative to the parameter file.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub nox_map_csv: Option<PathBuf>,
-    #[serde(skip)]
-    derived: Option<Derived>,
-}
-
+/// An engine ready to evaluate: a validated [`EngineSpec`] with its curves
+/// built and its measured maps read. It can only be built by [`Engine::new`],
+/// so every `Engine` can be evaluated.
 #[derive(Clone, Debug)]
-struct Derived {
+pub struct Engine {
+    spec: EngineSpec,
     full_load: Map1d,
     iso: Map1d,
     fuel_map: Option<Map2d>,
@@ -83,44 +19,10 @@ struct Derived {
 }
 
 impl Default for Engine {
-    /// The engine of MODEL.md §4, prepared: its curves are built, so it can
-    /// be evaluated at once.
+    /// The engine of MODEL.md §4.
     fn default() -> Self {
-        let mut engine = Self {
-            speed_min_radps: 105.0,
-            speed_max_radps: 630.0,
-            full_load_speed_radps: vec![90.0, 105.0, 150.0, 200.0, 509.0],
-            full_load_torque_nm: vec![120.0, 150.0, 260.0, 320.0, 320.0],
-            rated_power_w: 163_000.0,
-            lower_heating_value_jpkg: 120e6,
-            stoich_air_fuel: 34.3,
-            friction_coeffs: [14.8, 0.03, 2.03e-5],
-            pumping_torque_nm: 10.0,
-            pumping_load_nm: 60.0,
-            willans_peak: 0.502,
-            willans_high_slope: 2.39e-4,
-            willans_high_knee_radps: 157.0,
-            willans_low_slope: 3e-4,
-            willans_low_knee_radps: 120.0,
-            iso_speed_radps: vec![0.0, 150.0, 300.0, 400.0, 630.0],
-            iso_torque_nm: vec![80.0, 103.4, 110.0, 113.1, 99.2],
-            lambda_iso: 2.4,
-            lambda_lean_span: 0.8,
-            lambda_full_load: 2.0,
-            lambda_rich_drop: 0.2,
-            rich_efficiency_penalty: 0.131,
-            nox_ref_ppm: 100.0,
-            nox_exp_coeff: 6.62,
-            nox_lambda_ref: 2.0,
-            nox_max_ppm: 3000.0,
-            fuel_map_csv: None,
-            nox_map_csv: None,
-            derived: None,
-        };
-        engine
-            .prepare(Path::new("."))
-            .expect("the default engine parameters are valid");
-        engine
+        Self::new(EngineSpec::default(), Path::new("."))
+            .expect("the default engine parameters are valid")
     }
 }
 
@@ -136,79 +38,87 @@ pub enum EngineError {
 }
 
 impl Engine {
-    /// Validates the parameters ([`Engine::validate`]) and builds the curves
-    /// and measured maps (paths relative to `base_dir`). Must be called
-    /// before evaluation.
-    pub fn prepare(&mut self, base_dir: &Path) -> Result<(), EngineError> {
-        self.validate()?;
+    /// Validates `spec` ([`EngineSpec::validate`]), builds the full-load and
+    /// iso-line curves and reads the measured maps (paths relative to
+    /// `base_dir`).
+    pub fn new(spec: EngineSpec, base_dir: &Path) -> Result<Self, EngineError> {
+        spec.validate()?;
         let full_load = Map1d::new(
             "engine.full_load",
-            self.full_load_speed_radps.clone(),
-            self.full_load_torque_nm.clone(),
+            spec.full_load_speed_radps.clone(),
+            spec.full_load_torque_nm.clone(),
             Extrapolate::Clamp,
         )?;
         let iso = Map1d::new(
             "engine.iso",
-            self.iso_speed_radps.clone(),
-            self.iso_torque_nm.clone(),
+            spec.iso_speed_radps.clone(),
+            spec.iso_torque_nm.clone(),
             Extrapolate::Clamp,
         )?;
-        let fuel_map = match &self.fuel_map_csv {
-            Some(p) => Some(read_fuel_map(&base_dir.join(p))?),
-            None => None,
+        let read = |path: &Option<PathBuf>, reader: fn(&Path) -> Result<Map2d, EngineError>| {
+            path.as_ref().map(|p| reader(&base_dir.join(p))).transpose()
         };
-        let nox_map = match &self.nox_map_csv {
-            Some(p) => Some(read_nox_map(&base_dir.join(p))?),
-            None => None,
-        };
-        self.derived = Some(Derived {
+        let fuel_map = read(&spec.fuel_map_csv, read_fuel_map)?;
+        let nox_map = read(&spec.nox_map_csv, read_nox_map)?;
+        Ok(Self {
+            spec,
             full_load,
             iso,
             fuel_map,
             nox_map,
-        });
-        Ok(())
+        })
     }
 
-    /// The curves and maps built by [`Engine::prepare`]. Every engine of a
-    /// [`VehicleParams`](crate::vehicle::VehicleParams) is prepared when the
-    /// parameters are loaded, and [`Engine::default`] is prepared.
-    fn derived(&self) -> &Derived {
-        self.derived
-            .as_ref()
-            .expect("Engine::prepare must be called before evaluating the engine")
+    /// An engine built from `spec` without validating it, to test the
+    /// checks that guard the results against parameters nobody validated.
+    #[cfg(test)]
+    pub(crate) fn unvalidated(spec: EngineSpec) -> Self {
+        let curve = |x: &[f64], y: &[f64]| {
+            Map1d::new("test", x.to_vec(), y.to_vec(), Extrapolate::Clamp).unwrap()
+        };
+        Self {
+            full_load: curve(&spec.full_load_speed_radps, &spec.full_load_torque_nm),
+            iso: curve(&spec.iso_speed_radps, &spec.iso_torque_nm),
+            fuel_map: None,
+            nox_map: None,
+            spec,
+        }
+    }
+
+    /// The parameters this engine was built from.
+    pub fn spec(&self) -> &EngineSpec {
+        &self.spec
     }
 
     /// Full-load torque T_max(ω) = min(curve(ω), P_max/ω), Nm; `None` outside [ω_min, ω_max].
     pub fn max_torque(&self, speed: f64) -> Option<f64> {
-        if !(speed >= self.speed_min_radps - 1e-9 && speed <= self.speed_max_radps + 1e-9) {
+        if !(speed >= self.spec.speed_min_radps - 1e-9 && speed <= self.spec.speed_max_radps + 1e-9)
+        {
             return None;
         }
-        let curve = self.derived().full_load.eval(speed)?;
-        Some(curve.min(self.rated_power_w / speed))
+        let curve = self.full_load.eval(speed)?;
+        Some(curve.min(self.spec.rated_power_w / speed))
     }
 
     /// Friction torque T_fr(ω) = c0 + c1·ω + c2·ω², Nm.
     pub fn friction_torque(&self, speed: f64) -> f64 {
-        let [c0, c1, c2] = self.friction_coeffs;
+        let [c0, c1, c2] = self.spec.friction_coeffs;
         c0 + c1 * speed + c2 * speed * speed
     }
 
     /// Low-load pumping torque T_pump(T) = p0·max(0, 1 − T/T_p), Nm.
     pub fn pumping_torque(&self, torque: f64) -> f64 {
-        self.pumping_torque_nm * (1.0 - torque / self.pumping_load_nm).max(0.0)
+        self.spec.pumping_torque_nm * (1.0 - torque / self.spec.pumping_load_nm).max(0.0)
     }
 
-    /// Willans efficiency e(ω) = e0 − s_hi·max(0, ω − ω_hi) − s_lo·max(0, ω_lo − ω).
+    /// Willans efficiency e(ω) ([`EngineSpec::willans_efficiency`]).
     pub fn willans_efficiency(&self, speed: f64) -> f64 {
-        self.willans_peak
-            - self.willans_high_slope * (speed - self.willans_high_knee_radps).max(0.0)
-            - self.willans_low_slope * (self.willans_low_knee_radps - speed).max(0.0)
+        self.spec.willans_efficiency(speed)
     }
 
     /// Ultra-lean iso-line T_iso(ω), Nm.
     pub fn iso_torque(&self, speed: f64) -> f64 {
-        self.derived().iso.eval(speed).unwrap_or(f64::NAN)
+        self.iso.eval(speed).unwrap_or(f64::NAN)
     }
 
     /// Air/fuel equivalence ratio λ(ω, T):
@@ -217,16 +127,16 @@ impl Engine {
     pub fn lambda(&self, speed: f64, torque: f64) -> f64 {
         let t_iso = self.iso_torque(speed);
         if torque <= t_iso {
-            return self.lambda_iso + self.lambda_lean_span * (1.0 - torque / t_iso);
+            return self.spec.lambda_iso + self.spec.lambda_lean_span * (1.0 - torque / t_iso);
         }
         let t_fr = self.friction_torque(speed);
         let t_max = self
             .max_torque(speed)
             .unwrap_or(t_iso + 1.0)
             .max(t_iso + 1e-6);
-        let dilution = self.lambda_iso * (t_iso + t_fr) / (torque + t_fr);
-        let floor =
-            self.lambda_full_load - self.lambda_rich_drop * (torque - t_iso) / (t_max - t_iso);
+        let dilution = self.spec.lambda_iso * (t_iso + t_fr) / (torque + t_fr);
+        let floor = self.spec.lambda_full_load
+            - self.spec.lambda_rich_drop * (torque - t_iso) / (t_max - t_iso);
         dilution.max(floor)
     }
 
@@ -237,7 +147,8 @@ impl Engine {
             return 0.0;
         }
         let lambda = self.lambda(speed, torque);
-        let penalty = 1.0 - self.rich_efficiency_penalty * (self.lambda_iso - lambda).max(0.0);
+        let penalty =
+            1.0 - self.spec.rich_efficiency_penalty * (self.spec.lambda_iso - lambda).max(0.0);
         speed * (torque + self.friction_torque(speed) + self.pumping_torque(torque))
             / (self.willans_efficiency(speed) * penalty)
     }
@@ -248,16 +159,17 @@ impl Engine {
         if torque <= 0.0 {
             return Some(0.0);
         }
-        match &self.derived().fuel_map {
+        match &self.fuel_map {
             Some(map) => map.eval(speed, torque),
-            None => Some(self.fuel_power(speed, torque) / self.lower_heating_value_jpkg * 1e3),
+            None => Some(self.fuel_power(speed, torque) / self.spec.lower_heating_value_jpkg * 1e3),
         }
     }
 
     /// NOx mole fraction x_NOx = min(x_ref·exp(−k·(λ − λ_ref)), x_max), ppm.
     pub fn nox_ppm(&self, lambda: f64) -> f64 {
-        (self.nox_ref_ppm * (-self.nox_exp_coeff * (lambda - self.nox_lambda_ref)).exp())
-            .min(self.nox_max_ppm)
+        (self.spec.nox_ref_ppm
+            * (-self.spec.nox_exp_coeff * (lambda - self.spec.nox_lambda_ref)).exp())
+        .min(self.spec.nox_max_ppm)
     }
 
     /// NOx mass flow ṁ_NOx = x·10⁻⁶·(46/M_exh)·ṁ_H2·(1 + AFR_st·λ), g/s, with
@@ -267,7 +179,7 @@ impl Engine {
         if torque <= 0.0 {
             return Some(0.0);
         }
-        if let Some(map) = &self.derived().nox_map {
+        if let Some(map) = &self.nox_map {
             return map.eval(speed, torque).map(|mg| mg * 1e-3);
         }
         let lambda = self.lambda(speed, torque);
@@ -278,14 +190,14 @@ impl Engine {
                 * 1e-6
                 * (46.0 / m_exh)
                 * h2
-                * (1.0 + self.stoich_air_fuel * lambda),
+                * (1.0 + self.spec.stoich_air_fuel * lambda),
         )
     }
 
     /// Brake efficiency η = ω·T / (ṁ_H2·H_l).
     pub fn efficiency(&self, speed: f64, torque: f64) -> Option<f64> {
         let h2 = self.h2_rate_gps(speed, torque)?;
-        (h2 > 0.0).then(|| speed * torque / (h2 * 1e-3 * self.lower_heating_value_jpkg))
+        (h2 > 0.0).then(|| speed * torque / (h2 * 1e-3 * self.spec.lower_heating_value_jpkg))
     }
 
     /// Both rates (H2 g/s, NOx g/s) at a feasible operating point, else `None`
@@ -307,16 +219,25 @@ mod tests {
     use super::*;
 
     fn engine() -> Engine {
-        let mut e = Engine::default();
-        e.prepare(Path::new(".")).unwrap();
-        e
+        Engine::default()
     }
 
     #[test]
-    fn the_default_engine_is_prepared() {
-        let (h2, nox) = Engine::default().operate(300.0, 100.0).unwrap();
-        let (h2_p, nox_p) = engine().operate(300.0, 100.0).unwrap();
-        assert!((h2 - h2_p).abs() < 1e-12 && (nox - nox_p).abs() < 1e-12);
+    fn an_invalid_spec_builds_no_engine() {
+        let spec = EngineSpec {
+            iso_torque_nm: vec![80.0, 103.4],
+            ..EngineSpec::default()
+        };
+        let m = Engine::new(spec, Path::new(".")).unwrap_err().to_string();
+        assert!(m.contains("engine.iso"), "{m}");
+        let missing = EngineSpec {
+            fuel_map_csv: Some("no/such/map.csv".into()),
+            ..EngineSpec::default()
+        };
+        let m = Engine::new(missing, Path::new("."))
+            .unwrap_err()
+            .to_string();
+        assert!(m.contains("no/such/map.csv"), "{m}");
     }
 
     #[test]

@@ -9,7 +9,7 @@ use std::path::Path;
 
 use super::checks::{check_len, check_monotone, Limit};
 use super::engine::EngineError;
-use super::{Engine, ParamError};
+use super::{EngineSpec, ParamError};
 use crate::maps::Map2d;
 use crate::numfmt::Num;
 
@@ -70,9 +70,9 @@ pub(super) fn read_nox_map(path: &Path) -> Result<Map2d, EngineError> {
     )?)
 }
 
-impl Engine {
+impl EngineSpec {
     /// Checks every parameter without building anything (measured maps are
-    /// checked when [`Engine::prepare`] reads them).
+    /// checked when [`Engine::new`](super::Engine::new) reads them).
     pub fn validate(&self) -> Result<(), ParamError> {
         self.check_speeds_and_energy()?;
         self.check_losses()?;
@@ -247,20 +247,20 @@ impl Engine {
 mod tests {
     use super::*;
 
-    fn refused(change: impl Fn(&mut Engine)) -> String {
-        let mut e = Engine::default();
+    fn refused(change: impl Fn(&mut EngineSpec)) -> String {
+        let mut e = EngineSpec::default();
         change(&mut e);
         e.validate().expect_err("must be refused").to_string()
     }
 
     #[test]
     fn the_default_engine_is_valid() {
-        Engine::default().validate().unwrap();
+        EngineSpec::default().validate().unwrap();
     }
 
     #[test]
     fn nan_and_infinities_are_refused_for_every_scalar() {
-        type Set = fn(&mut Engine, f64);
+        type Set = fn(&mut EngineSpec, f64);
         let keys: [(&str, Set); 23] = [
             ("speed_min_radps", |e, x| e.speed_min_radps = x),
             ("speed_max_radps", |e, x| e.speed_max_radps = x),

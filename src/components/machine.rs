@@ -11,10 +11,11 @@ use std::path::{Path, PathBuf};
 /// Largest loss of a measured loss map, W.
 pub const MAX_LOSS_W: f64 = 1e7;
 
-/// Machine parameters; a measured loss map may replace the analytic loss law.
+/// Machine parameters as written in the vehicle file; a measured loss map
+/// may replace the analytic loss law. [`Machine::new`] turns them into a model.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Machine {
+pub struct MachineSpec {
     /// Peak torque |T| ≤ T_peak below the base speed, Nm.
     pub peak_torque_nm: f64,
     /// Rated power: |T| ≤ P_rated/ω above the base speed, W.
@@ -31,11 +32,9 @@ pub struct Machine {
     /// negative entry is read as |T|), path relative to the parameter file.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub loss_map_csv: Option<PathBuf>,
-    #[serde(skip)]
-    loss_map: Option<Map2d>,
 }
 
-impl Default for Machine {
+impl Default for MachineSpec {
     fn default() -> Self {
         Self {
             peak_torque_nm: 330.0,
@@ -44,12 +43,11 @@ impl Default for Machine {
             mass_kg: 40.0,
             loss_coeffs: [250.0, 12.0, 0.11, 0.4, 3e-4, 1e-8, 2.5e-3],
             loss_map_csv: None,
-            loss_map: None,
         }
     }
 }
 
-impl Machine {
+impl MachineSpec {
     /// Checks every parameter (the mass too, though it is informative).
     pub fn validate(&self) -> Result<(), ParamError> {
         check_range("machine.peak_torque_nm", self.peak_torque_nm, 1.0, 1e4)?;
@@ -60,12 +58,30 @@ impl Machine {
         Limit::closed(0.0, 1e6, "", "a loss term; negative would create power")
             .check_all("machine.loss_coeffs", &self.loss_coeffs)
     }
+}
 
-    /// Validates the parameters and loads the measured loss map if one is
-    /// named (every loss in [0, [`MAX_LOSS_W`]] W).
-    pub fn prepare(&mut self, base_dir: &Path) -> Result<(), MachineError> {
-        self.validate()?;
-        self.loss_map = match &self.loss_map_csv {
+/// An electric machine ready to evaluate: a validated [`MachineSpec`] with
+/// its measured loss map read. It can only be built by [`Machine::new`].
+#[derive(Clone, Debug)]
+pub struct Machine {
+    spec: MachineSpec,
+    loss_map: Option<Map2d>,
+}
+
+impl Default for Machine {
+    /// The machine of MODEL.md §5.
+    fn default() -> Self {
+        Self::new(MachineSpec::default(), Path::new("."))
+            .expect("the default machine parameters are valid")
+    }
+}
+
+impl Machine {
+    /// Validates `spec` and reads the measured loss map if one is named
+    /// (path relative to `base_dir`; every loss in [0, [`MAX_LOSS_W`]] W).
+    pub fn new(spec: MachineSpec, base_dir: &Path) -> Result<Self, MachineError> {
+        spec.validate()?;
+        let loss_map = match &spec.loss_map_csv {
             Some(p) => Some(Map2d::read_csv(
                 &base_dir.join(p),
                 |v| (0.0..=MAX_LOSS_W).contains(&v),
@@ -73,19 +89,27 @@ impl Machine {
             )?),
             None => None,
         };
-        Ok(())
+        Ok(Self { spec, loss_map })
+    }
+
+    /// The parameters this machine was built from.
+    pub fn spec(&self) -> &MachineSpec {
+        &self.spec
     }
 
     /// Base speed ω_b = P_rated / T_peak, rad/s (524 rad/s by default).
     pub fn base_speed(&self) -> f64 {
-        self.rated_power_w / self.peak_torque_nm
+        self.spec.rated_power_w / self.spec.peak_torque_nm
     }
 
     /// Torque limit T_lim(ω) = min(T_peak, P_rated/|ω|), Nm; `None` above ω_max.
     pub fn max_torque(&self, speed: f64) -> Option<f64> {
         let w = speed.abs();
-        (w <= self.speed_max_radps)
-            .then(|| self.peak_torque_nm.min(self.rated_power_w / w.max(1e-9)))
+        (w <= self.spec.speed_max_radps).then(|| {
+            self.spec
+                .peak_torque_nm
+                .min(self.spec.rated_power_w / w.max(1e-9))
+        })
     }
 
     /// Loss P_l(ω, T), W; a machine at rest with no torque is switched off (0 W).
@@ -101,7 +125,7 @@ impl Machine {
             };
             return map.eval(speed.abs(), t);
         }
-        let [c0, c1, c2, c3, c4, c5, c6] = self.loss_coeffs;
+        let [c0, c1, c2, c3, c4, c5, c6] = self.spec.loss_coeffs;
         let (t, w) = (torque.abs(), speed.abs());
         let field = (w - self.base_speed()).max(0.0);
         Some(c0 + c1 * t + c2 * t * t + c3 * w + c4 * w * w + c5 * w * w * w + c6 * field * field)
@@ -134,9 +158,7 @@ mod tests {
     use super::*;
 
     fn machine() -> Machine {
-        let mut m = Machine::default();
-        m.prepare(Path::new(".")).unwrap();
-        m
+        Machine::default()
     }
 
     #[test]

@@ -6,13 +6,15 @@ mod checks;
 pub mod driveline;
 pub mod engine;
 mod engine_checks;
+pub mod engine_spec;
 pub mod machine;
 pub mod road;
 
 pub use battery::Battery;
 pub use driveline::Driveline;
 pub use engine::Engine;
-pub use machine::Machine;
+pub use engine_spec::EngineSpec;
+pub use machine::{Machine, MachineSpec};
 pub use road::Road;
 
 /// A component parameter outside its physical range.

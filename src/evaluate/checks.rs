@@ -86,6 +86,7 @@ mod tests {
     use crate::mission::Mission;
     use crate::simulate::{simulate_base, SimulateError};
     use crate::vehicle::VehicleParams;
+    use std::path::Path;
 
     /// 60 s at a steady 50 km/h, flat or down a 10 % slope.
     fn mission(down: bool) -> Mission {
@@ -120,9 +121,9 @@ mod tests {
 
     #[test]
     fn a_base_without_nox_is_refused_instead_of_a_nan_f_x() {
-        let mut p = VehicleParams::default();
-        p.engine.nox_ref_ppm = 0.0;
-        p.validate().unwrap();
+        let mut spec = crate::vehicle::VehicleSpec::default();
+        spec.engine.nox_ref_ppm = 0.0;
+        let p = VehicleParams::new(spec, Path::new("."), Path::new("t.toml")).unwrap();
         let msg = evaluate(&p, &mission(false)).unwrap_err().to_string();
         assert!(
             msg.contains("emits 0 g NOx") && msg.contains("nox_ref_ppm = 0"),
@@ -132,8 +133,14 @@ mod tests {
 
     #[test]
     fn an_engine_rate_that_is_nan_is_an_error_naming_the_stage() {
-        let mut p = VehicleParams::default();
-        p.engine.stoich_air_fuel = f64::NAN;
+        let spec = crate::components::EngineSpec {
+            stoich_air_fuel: f64::NAN,
+            ..Default::default()
+        };
+        let p = VehicleParams {
+            engine: crate::components::Engine::unvalidated(spec),
+            ..VehicleParams::default()
+        };
         assert!(p.validate().is_err());
         let err = simulate_base(&p, &mission(false)).unwrap_err();
         assert!(matches!(err, SimulateError::Unphysical { .. }));

@@ -4,7 +4,7 @@ use super::*;
 use crate::evaluate::Settings;
 use crate::report::plots::{tradeoff_svg, FrontSeries};
 use crate::report::tables::{pct, Format};
-use crate::study::write_atomic;
+use crate::study::{front_file_name, write_atomic};
 use crate::vehicle::Arch;
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -103,7 +103,7 @@ pub fn write_report(
     }
     for run in &res.runs {
         for r in &run.archs {
-            let rel = PathBuf::from("fronts").join(format!("{}_{}.csv", run.which.key(), r.arch));
+            let rel = PathBuf::from("fronts").join(front_file_name(run.which.key(), r.arch));
             put(
                 rel,
                 r.front.to_csv(run.base.h2_g, run.base.nox_g).as_bytes(),
@@ -129,7 +129,7 @@ pub fn write_report(
         h2hev_version: format!("{} {}", env!("CARGO_PKG_NAME"), env!("CARGO_PKG_VERSION")),
         convention: res.convention,
         settings: &res.settings,
-        params: serde_json::to_value(&res.params).unwrap_or(serde_json::Value::Null),
+        params: serde_json::to_value(res.params.spec()).unwrap_or(serde_json::Value::Null),
         urban_rule: URBAN_RULE,
         urban_command: URBAN_COMMAND,
         cycles: &res.runs,

@@ -74,7 +74,7 @@ pub fn engine_map_svg(
 }
 
 fn draw_engine_map(path: &Path, engine: &Engine, title: &str, sets: &[PointSet]) -> DrawResult {
-    let (w0, w1) = (engine.speed_min_radps, engine.speed_max_radps);
+    let (w0, w1) = (engine.spec().speed_min_radps, engine.spec().speed_max_radps);
     let (nw, nt) = (90usize, 70usize);
     let t_peak = (0..=200)
         .filter_map(|i| engine.max_torque(w0 + (w1 - w0) * i as f64 / 200.0))

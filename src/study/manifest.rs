@@ -104,7 +104,7 @@ impl Manifest {
                 split_steps: s.candidates.split_steps,
                 min_front_points: s.sweep.min_points,
             },
-            params: serde_json::to_value(params).unwrap_or(serde_json::Value::Null),
+            params: serde_json::to_value(params.spec()).unwrap_or(serde_json::Value::Null),
             inputs,
             seeds,
             missions_total: total,

@@ -167,8 +167,13 @@ fn evaluate_isolated(
     archs: &[Arch],
     settings: &Settings,
 ) -> Result<MissionOutput, String> {
-    let run = AssertUnwindSafe(|| evaluate_input(input, params, archs, settings));
-    std::panic::catch_unwind(run).unwrap_or_else(|payload| {
+    isolated(|| evaluate_input(input, params, archs, settings))
+}
+
+/// Runs `job`; a panic in it becomes an error message instead of unwinding
+/// into the study's worker pool.
+fn isolated<T>(job: impl FnOnce() -> Result<T, String>) -> Result<T, String> {
+    std::panic::catch_unwind(AssertUnwindSafe(job)).unwrap_or_else(|payload| {
         let what = payload
             .downcast_ref::<&str>()
             .map(|s| s.to_string())
@@ -294,28 +299,16 @@ pub fn run_study(
 mod tests {
     use super::*;
 
-    fn input(dir: &Path, text: &[u8]) -> MissionInput {
-        let path = dir.join("m.csv");
-        std::fs::write(&path, text).unwrap();
-        MissionInput {
-            id: "m".into(),
-            path,
-        }
-    }
-
     #[test]
     fn a_panic_in_library_code_becomes_the_missions_failure() {
-        let dir = tempfile::tempdir().unwrap();
-        let m = input(dir.path(), b"time_s,speed_kmh\n0,0\n1,10\n2,20\n3,20\n");
-        // Deserialised without `prepare`: evaluating its engine panics.
-        let unprepared: VehicleParams =
-            toml::from_str(&VehicleParams::default().to_toml_string()).unwrap();
-        let e =
-            evaluate_isolated(&m, &unprepared, &[Arch::Mixed], &Settings::standard()).unwrap_err();
+        let e = isolated::<()>(|| panic!("index out of bounds")).unwrap_err();
         assert!(
-            e.starts_with("internal error (a panic: Engine::prepare must be called"),
+            e.starts_with("internal error (a panic: index out of bounds)"),
             "{e}"
         );
+        let owned = isolated::<()>(|| panic!("{} of {}", 3, 2)).unwrap_err();
+        assert!(owned.contains("(a panic: 3 of 2)"), "{owned}");
+        assert_eq!(isolated(|| Ok::<_, String>(7)), Ok(7));
     }
 
     #[test]

@@ -4,8 +4,10 @@ pub mod architecture;
 pub mod candidates;
 pub mod convention;
 pub mod params;
+pub mod spec;
 
 pub use crate::components::Road;
 pub use architecture::Arch;
 pub use convention::Convention;
-pub use params::{Masses, VehicleParams};
+pub use params::VehicleParams;
+pub use spec::{Masses, ParamsError, VehicleSpec};

@@ -1,60 +1,14 @@
-//! The whole parameter set in one serde struct (one TOML file).
-//!
-//! `h2hev vehicle dump` writes [`VehicleParams::default`]; `--vehicle FILE`
-//! loads an edited copy. Every key is required and unknown keys are errors,
-//! except the optional measured-map paths.
+//! The evaluable parameter set: every component validated, the engine's
+//! curves built and the measured maps read. It is built from a
+//! [`VehicleSpec`] (one TOML file) by [`VehicleParams::new`], so a
+//! `VehicleParams` is always ready to evaluate.
 
-use super::Arch;
-use crate::components::{
-    engine::EngineError, machine::MachineError, Battery, Driveline, Engine, Machine, ParamError,
-    Road,
-};
-use serde::{Deserialize, Serialize};
-use std::path::{Path, PathBuf};
+use super::spec::{Masses, ParamsError, VehicleSpec};
+use crate::components::{Battery, Driveline, Engine, Machine, ParamError, Road};
+use std::path::Path;
 
-/// Largest vehicle parameter file, bytes (1 MiB; the defaults take 3 KB).
-pub const MAX_VEHICLE_FILE_BYTES: u64 = 1 << 20;
-
-/// Vehicle masses per architecture (paper Table 1), kg.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Masses {
-    /// Base H2 vehicle.
-    pub base_kg: f64,
-    /// Parallel H2-HEV.
-    pub parallel_kg: f64,
-    /// Series H2-HEV.
-    pub series_kg: f64,
-    /// Mixed H2-HEV.
-    pub mixed_kg: f64,
-}
-
-impl Default for Masses {
-    fn default() -> Self {
-        Self {
-            base_kg: 1300.0,
-            parallel_kg: 1460.0,
-            series_kg: 1500.0,
-            mixed_kg: 1500.0,
-        }
-    }
-}
-
-impl Masses {
-    /// Mass of an architecture, kg.
-    pub fn of(&self, arch: Arch) -> f64 {
-        match arch {
-            Arch::Base => self.base_kg,
-            Arch::Parallel => self.parallel_kg,
-            Arch::Series => self.series_kg,
-            Arch::Mixed => self.mixed_kg,
-        }
-    }
-}
-
-/// The complete parameter set.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// The complete, prepared parameter set.
+#[derive(Clone, Debug)]
 pub struct VehicleParams {
     /// Road load.
     pub road: Road,
@@ -70,160 +24,89 @@ pub struct VehicleParams {
     pub battery: Battery,
 }
 
-/// Errors of loading or validating a parameter set.
-#[derive(Debug, thiserror::Error)]
-pub enum ParamsError {
-    /// The file could not be read.
-    #[error("cannot read vehicle file {file}: {cause}")]
-    Io {
-        /// File path.
-        file: PathBuf,
-        /// Underlying error.
-        cause: std::io::Error,
-    },
-    /// TOML syntax error, unknown or missing key.
-    #[error("vehicle file {file}: {message}\n(run `h2hev vehicle dump` to see every key with its default)")]
-    Toml {
-        /// File path.
-        file: PathBuf,
-        /// The parser's message, with line and column.
-        message: String,
-    },
-    /// A value is out of range.
-    #[error("vehicle file {file}: {cause}")]
-    Param {
-        /// File path.
-        file: PathBuf,
-        /// The range violation.
-        cause: ParamError,
-    },
-    /// An engine curve or map is invalid.
-    #[error("vehicle file {file}: {cause}")]
-    Engine {
-        /// File path.
-        file: PathBuf,
-        /// Engine error.
-        cause: EngineError,
-    },
-    /// A machine map is invalid.
-    #[error("vehicle file {file}: {cause}")]
-    Machine {
-        /// File path.
-        file: PathBuf,
-        /// Machine error.
-        cause: MachineError,
-    },
-}
-
 impl Default for VehicleParams {
-    /// The default parameter set of MODEL.md, prepared for evaluation.
+    /// The default parameter set of MODEL.md.
     fn default() -> Self {
-        let mut p = Self::unprepared_default();
-        p.prepare(Path::new("."), Path::new("<defaults>"))
-            .expect("the default parameter set is valid");
-        p
+        Self::new(
+            VehicleSpec::default(),
+            Path::new("."),
+            Path::new("<defaults>"),
+        )
+        .expect("the default parameter set is valid")
     }
 }
 
 impl VehicleParams {
-    fn unprepared_default() -> Self {
-        Self {
-            road: Road::default(),
-            masses: Masses::default(),
-            driveline: Driveline::default(),
-            engine: Engine::default(),
-            machine: Machine::default(),
-            battery: Battery::default(),
-        }
-    }
-
-    /// Parses TOML text; `file` names the source in messages and `base_dir`
-    /// resolves measured-map paths.
-    pub fn from_toml_str(text: &str, file: &Path, base_dir: &Path) -> Result<Self, ParamsError> {
-        let mut p: Self = toml::from_str(text).map_err(|e| ParamsError::Toml {
+    /// Validates `spec` ([`VehicleSpec::validate`]) and builds the engine and
+    /// machine models; measured-map paths are relative to `base_dir`, and
+    /// `file` names the source in messages.
+    pub fn new(spec: VehicleSpec, base_dir: &Path, file: &Path) -> Result<Self, ParamsError> {
+        let named = |cause| ParamsError::Param {
             file: file.to_path_buf(),
-            message: e.to_string(),
-        })?;
-        p.prepare(base_dir, file)?;
-        Ok(p)
-    }
-
-    /// Loads and validates a parameter file.
-    /// At most [`MAX_VEHICLE_FILE_BYTES`] are read; a byte that is not UTF-8
-    /// is named by its line and offset.
-    pub fn load(path: &Path) -> Result<Self, ParamsError> {
-        let io = |cause| ParamsError::Io {
-            file: path.to_path_buf(),
             cause,
         };
-        let toml = |message: String| ParamsError::Toml {
-            file: path.to_path_buf(),
-            message,
-        };
-        let file = std::fs::File::open(path).map_err(io)?;
-        let bytes = crate::textfile::read_limited(file, MAX_VEHICLE_FILE_BYTES)
-            .map_err(io)?
-            .ok_or_else(|| {
-                toml(format!(
-                    "the file has more than {MAX_VEHICLE_FILE_BYTES} bytes; expected a \
-                     parameter file"
-                ))
+        spec.validate().map_err(named)?;
+        let engine = Engine::new(spec.engine, base_dir).map_err(|cause| ParamsError::Engine {
+            file: file.to_path_buf(),
+            cause,
+        })?;
+        let machine =
+            Machine::new(spec.machine, base_dir).map_err(|cause| ParamsError::Machine {
+                file: file.to_path_buf(),
+                cause,
             })?;
-        let text = crate::textfile::decode(&bytes).map_err(|at| toml(at.to_string()))?;
+        Ok(Self {
+            road: spec.road,
+            masses: spec.masses,
+            driveline: spec.driveline,
+            engine,
+            machine,
+            battery: spec.battery,
+        })
+    }
+
+    /// Parses TOML text and builds the model; `file` names the source in
+    /// messages and `base_dir` resolves measured-map paths.
+    pub fn from_toml_str(text: &str, file: &Path, base_dir: &Path) -> Result<Self, ParamsError> {
+        Self::new(VehicleSpec::from_toml_str(text, file)?, base_dir, file)
+    }
+
+    /// Loads a parameter file ([`VehicleSpec::load`]) and builds the model;
+    /// map paths are relative to the file's folder.
+    pub fn load(path: &Path) -> Result<Self, ParamsError> {
         let base = path.parent().unwrap_or(Path::new("."));
-        Self::from_toml_str(text, path, base)
+        Self::new(VehicleSpec::load(path)?, base, path)
+    }
+
+    /// The parameter set this model was built from.
+    pub fn spec(&self) -> VehicleSpec {
+        VehicleSpec {
+            road: self.road.clone(),
+            masses: self.masses.clone(),
+            driveline: self.driveline.clone(),
+            engine: self.engine.spec().clone(),
+            machine: self.machine.spec().clone(),
+            battery: self.battery.clone(),
+        }
     }
 
     /// The parameter set as TOML text (what `h2hev vehicle dump` prints).
     pub fn to_toml_string(&self) -> String {
-        toml::to_string_pretty(self).expect("parameters serialise to TOML")
+        self.spec().to_toml_string()
     }
 
-    /// Checks every parameter of every component against its physical range
-    /// (with the unit and the reason in the message), NaN and infinities
-    /// included, and the length of every vector; parameters an architecture
-    /// does not use are checked too. Measured maps are checked when they are
-    /// read. [`VehicleParams::load`] and [`VehicleParams::from_toml_str`] run
-    /// it; a caller that changes fields should run it again.
+    /// Checks the parameter set again ([`VehicleSpec::validate`]); a caller
+    /// that changed the plain fields (road, masses, driveline, battery)
+    /// should run it.
     pub fn validate(&self) -> Result<(), ParamError> {
-        self.road.validate()?;
-        self.driveline.validate()?;
-        self.battery.validate()?;
-        for (k, m) in [
-            ("masses.base_kg", self.masses.base_kg),
-            ("masses.parallel_kg", self.masses.parallel_kg),
-            ("masses.series_kg", self.masses.series_kg),
-            ("masses.mixed_kg", self.masses.mixed_kg),
-        ] {
-            crate::components::check_range(k, m, 100.0, 1e5)?;
-        }
-        self.engine.validate()?;
-        self.machine.validate()
-    }
-
-    fn prepare(&mut self, base_dir: &Path, file: &Path) -> Result<(), ParamsError> {
-        self.validate().map_err(|cause| ParamsError::Param {
-            file: file.to_path_buf(),
-            cause,
-        })?;
-        self.engine
-            .prepare(base_dir)
-            .map_err(|cause| ParamsError::Engine {
-                file: file.to_path_buf(),
-                cause,
-            })?;
-        self.machine
-            .prepare(base_dir)
-            .map_err(|cause| ParamsError::Machine {
-                file: file.to_path_buf(),
-                cause,
-            })
+        self.spec().validate()
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::vehicle::spec::MAX_VEHICLE_FILE_BYTES;
 
     #[test]
     fn toml_round_trip_preserves_every_value() {
@@ -231,7 +114,7 @@ mod tests {
         let text = p.to_toml_string();
         let q = VehicleParams::from_toml_str(&text, Path::new("t.toml"), Path::new(".")).unwrap();
         assert_eq!(text, q.to_toml_string());
-        assert!((q.engine.rated_power_w - 163e3).abs() < 1e-9);
+        assert!((q.engine.spec().rated_power_w - 163e3).abs() < 1e-9);
     }
 
     #[test]
