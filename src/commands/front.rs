@@ -201,7 +201,7 @@ fn print_summary(m: &Mission, base: &Simulation, fronts: &[FrontJson]) {
     );
     println!(
         "{:<9} {:>7} {:>9} {:>9} {:>8} {:>8} {:>7} {:>11} {:>7}",
-        "arch", "points", "H2★ g", "NOx■ g", "ΔH2_add", "ΔH2", "f_x", "H2@NOx₀", "wall s"
+        "arch", "points", "H2★ g", "NOx■ g", "ΔH2_add", "ΔH2", "f_x", "S⁻⁻ saving", "wall s"
     );
     for f in fronts {
         let k = f.kpis;
@@ -217,12 +217,12 @@ fn print_summary(m: &Mission, base: &Simulation, fronts: &[FrontJson]) {
             k.dh2 * 100.0,
             mark,
             k.f_x * 100.0,
-            -k.equal_nox_h2_saving * 100.0,
+            k.equal_nox_h2_saving * 100.0,
             f.wall_s
         );
         if let Some(c) = f.convergence {
             println!(
-                "          refined grid moves ΔH2_add {:.2} pp, ΔH2 {:.2} pp, f_x {:.2} pp, equal-NOx saving {:.2} pp (max {:.2} pp)",
+                "          refined grid moves ΔH2_add {:.2} pp, ΔH2 {:.2} pp, f_x {:.2} pp, S⁻⁻ saving {:.2} pp (max {:.2} pp)",
                 c.dh2_add_pp, c.dh2_pp, c.f_x_pp, c.equal_nox_saving_pp, c.max_pp
             );
         }

@@ -173,12 +173,12 @@ pub fn run_summary(run: &CycleRun) -> String {
         let k = &r.kpis;
         let _ = write!(
             s,
-            " {} ΔH2_add {}% ΔH2 {}% f_x {}% S⁻⁻ {}%;",
+            " {} ΔH2_add {}% ΔH2 {}% f_x {}% S⁻⁻ saving {}%;",
             r.arch,
             pct(k.dh2_add),
             pct(k.dh2),
             pct(k.f_x),
-            pct(-k.equal_nox_h2_saving)
+            pct(k.equal_nox_h2_saving)
         );
     }
     let _ = write!(s, " {:.1} s", run.wall_s);
