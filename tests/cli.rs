@@ -116,6 +116,7 @@ fn simulate_base_json_has_the_documented_fields() {
         assert!(v.get(k).is_some(), "missing {k}");
     }
     assert_eq!(v["arch"], "base");
+    assert_eq!(v["schema_version"], 1);
     let t = std::fs::read_to_string(&trace).unwrap();
     let header = t.lines().next().unwrap();
     for col in [
@@ -146,7 +147,18 @@ fn mission_json_has_the_documented_fields() {
         assert!(v.get(k).is_some(), "missing {k}");
     }
     assert_eq!(v["stops"], 1);
+    assert_eq!(v["schema_version"], 1);
     assert!((v["elevation_gain_m"].as_f64().unwrap() - 2.6).abs() < 1e-9);
+    let two = h2hev()
+        .args(["mission", "--json"])
+        .arg(&f)
+        .arg(&f)
+        .output()
+        .unwrap();
+    let list = json(&two.stdout);
+    let list = list.as_array().expect("two missions print an array");
+    assert_eq!(list.len(), 2);
+    assert!(list.iter().all(|m| m["schema_version"] == 1));
 }
 
 #[test]
@@ -289,6 +301,7 @@ fn front_json_has_the_documented_fields_and_csv_is_written() {
             .arg(&f),
     );
     for k in [
+        "schema_version",
         "arch",
         "h2_0_g",
         "nox_0_g",

@@ -1,6 +1,6 @@
 //! `h2hev front`.
 
-use super::{load_mission, load_params, print_json, settings_from};
+use super::{load_mission, load_params, print_json_list, settings_from};
 use crate::cli::FrontArgs;
 use anyhow::{Context, Result};
 use h2hev::evaluate::{evaluate_arch, ArchResult, Settings};
@@ -176,15 +176,12 @@ pub fn run(a: FrontArgs) -> Result<ExitCode> {
             &series,
         )?;
         let p = dir.join(format!("{}_fronts.json", mission.name));
-        std::fs::write(&p, serde_json::to_string_pretty(&json)?)
+        let tagged: Vec<_> = json.iter().map(super::Versioned::new).collect();
+        std::fs::write(&p, serde_json::to_string_pretty(&tagged)?)
             .with_context(|| format!("writing {}", p.display()))?;
     }
     if a.json {
-        if json.len() == 1 {
-            print_json(&json[0])?;
-        } else {
-            print_json(&json)?;
-        }
+        print_json_list(&json)?;
     } else {
         print_summary(&mission, &base, &json);
     }

@@ -1,6 +1,6 @@
 //! `h2hev mission`.
 
-use super::print_json;
+use super::print_json_list;
 use crate::cli::MissionArgs;
 use anyhow::{Context, Result};
 use h2hev::cycle::{Cycle, GradeOptions};
@@ -48,11 +48,7 @@ pub fn run(a: MissionArgs) -> Result<ExitCode> {
         })
         .collect();
     if a.json {
-        if rows.len() == 1 {
-            print_json(&rows[0])?;
-        } else {
-            print_json(&rows)?;
-        }
+        print_json_list(&rows)?;
         return Ok(ExitCode::SUCCESS);
     }
     print_features(&rows);

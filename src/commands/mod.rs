@@ -77,8 +77,43 @@ pub fn settings_from(model: &ModelArgs, grid: &GridArgs) -> Result<Settings> {
     Ok(s)
 }
 
-/// Prints a value as pretty JSON.
+/// Version of the JSON the commands print; it rises when a field changes
+/// meaning or goes away (new fields alone do not raise it).
+pub const JSON_SCHEMA_VERSION: u32 = 1;
+
+/// A JSON object with `schema_version` as its first key.
+#[derive(serde::Serialize)]
+pub struct Versioned<'a, T: serde::Serialize> {
+    schema_version: u32,
+    #[serde(flatten)]
+    value: &'a T,
+}
+
+impl<'a, T: serde::Serialize> Versioned<'a, T> {
+    /// `value` (a struct or map) tagged with [`JSON_SCHEMA_VERSION`].
+    pub fn new(value: &'a T) -> Self {
+        Self {
+            schema_version: JSON_SCHEMA_VERSION,
+            value,
+        }
+    }
+}
+
+/// Prints an object as pretty JSON, with `schema_version` first.
 pub fn print_json<T: serde::Serialize>(value: &T) -> Result<()> {
-    println!("{}", serde_json::to_string_pretty(value)?);
+    println!("{}", serde_json::to_string_pretty(&Versioned::new(value))?);
     Ok(())
+}
+
+/// Prints one object as [`print_json`] does, several as an array of such
+/// objects.
+pub fn print_json_list<T: serde::Serialize>(values: &[T]) -> Result<()> {
+    match values {
+        [one] => print_json(one),
+        many => {
+            let tagged: Vec<_> = many.iter().map(Versioned::new).collect();
+            println!("{}", serde_json::to_string_pretty(&tagged)?);
+            Ok(())
+        }
+    }
 }

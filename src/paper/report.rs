@@ -10,9 +10,14 @@ use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+/// Version of the layout of the paper's `manifest.json`.
+pub const PAPER_MANIFEST_SCHEMA_VERSION: u32 = 1;
+
 /// `manifest.json` of the paper study.
 #[derive(Serialize)]
 pub struct PaperManifest<'a> {
+    /// Version of this file's layout ([`PAPER_MANIFEST_SCHEMA_VERSION`]).
+    pub schema_version: u32,
     /// Crate name and version.
     pub h2hev_version: String,
     /// The modelling convention of the main tables.
@@ -126,6 +131,7 @@ pub fn write_report(
     put(PathBuf::from("README.md"), readme.as_bytes())?;
     files.extend(plots);
     let manifest = PaperManifest {
+        schema_version: PAPER_MANIFEST_SCHEMA_VERSION,
         h2hev_version: format!("{} {}", env!("CARGO_PKG_NAME"), env!("CARGO_PKG_VERSION")),
         convention: res.convention,
         settings: &res.settings,
