@@ -71,9 +71,14 @@ pub struct GenerateArgs {
     /// Seed of the demand and of SUMO, in [0, 2^31).
     #[arg(long)]
     pub seed: u64,
-    /// Output folder: one cycle CSV per mission and index.csv.
+    /// Output folder: one cycle CSV per mission and index.csv. It must be
+    /// absent or empty, unless --force.
     #[arg(long)]
     pub out: PathBuf,
+    /// Replace the set generated in --out before: its index.csv and the
+    /// cycles it lists are removed first (other files stay and are named).
+    #[arg(long)]
+    pub force: bool,
     /// Background traffic multiplier, in (0, 5].
     #[arg(long, default_value_t = 1.0)]
     pub demand: f64,

@@ -366,3 +366,49 @@ fn place_outside_the_network_is_refused_with_its_value() {
         .failure()
         .stderr(contains("from '2.35,48.85' is outside the network").and(contains("longitude")));
 }
+
+#[test]
+fn a_new_set_never_mixes_with_an_older_one() {
+    let out = out_dir("forced");
+    std::fs::create_dir_all(&out).unwrap();
+    for entry in std::fs::read_dir(seed1()).unwrap() {
+        let p = entry.unwrap().path();
+        std::fs::copy(&p, out.join(p.file_name().unwrap())).unwrap();
+    }
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    let run = |force: bool| {
+        let mut cmd = h2hev();
+        cmd.args(["cycles", "generate", "--network", "monaco"])
+            .args(["--duration", DURATION, "--missions", &MISSIONS.to_string()])
+            .args(["--seed", "2", "--out"])
+            .arg(&out);
+        if force {
+            cmd.arg("--force");
+        }
+        cmd.assert()
+    };
+    run(false)
+        .code(2)
+        .stderr(contains("is not empty").and(contains("--force")));
+    run(true).success().stderr(contains("notes.txt stays"));
+    let mut names: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert!(names.contains(&"notes.txt".to_string()));
+    assert!(
+        names.iter().all(|n| !n.starts_with("monaco-s1-")),
+        "the seed-1 set is gone: {names:?}"
+    );
+    let listed = std::fs::read_to_string(out.join("index.csv"))
+        .unwrap()
+        .lines()
+        .count()
+        - 1;
+    assert!(listed > 0);
+    assert_eq!(
+        names.iter().filter(|n| n.starts_with("monaco-s2-")).count(),
+        listed
+    );
+}

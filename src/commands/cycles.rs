@@ -33,6 +33,14 @@ fn generate(a: GenerateArgs) -> Result<ExitCode> {
     use std::time::Instant;
 
     let started = Instant::now();
+    let out_plan = h2hev::cycle::out_dir::plan_generation_out(&a.out, a.force)?;
+    for kept in &out_plan.kept {
+        eprintln!(
+            "warning: {} stays in {} (the set generated there before did not list it)",
+            kept.display(),
+            a.out.display()
+        );
+    }
     let place = |flag: &str, text: Option<&String>| -> Result<Option<Place>> {
         text.map(|t| t.parse::<Place>().with_context(|| format!("--{flag}")))
             .transpose()
@@ -53,6 +61,7 @@ fn generate(a: GenerateArgs) -> Result<ExitCode> {
     };
     let env = SumoEnv::locate()?;
     let generated = env.generate(&request)?;
+    out_plan.apply()?;
     generated
         .write_outputs(&a.out)
         .with_context(|| format!("writing the missions to {}", a.out.display()))?;

@@ -14,6 +14,7 @@ mod grade;
 pub mod index;
 #[cfg(test)]
 mod limits_tests;
+pub mod out_dir;
 mod pyfmt;
 mod resample;
 pub mod standard;
