@@ -2,13 +2,13 @@
 
 use crate::cli::VehicleCommand;
 use anyhow::{Context, Result};
-use h2hev::vehicle::VehicleParams;
+use h2hev::vehicle::{VehicleParams, VehicleSpec};
 use std::process::ExitCode;
 
 pub fn run(c: VehicleCommand) -> Result<ExitCode> {
     match c {
         VehicleCommand::Dump { out } => {
-            let text = VehicleParams::default().to_toml_string();
+            let text = VehicleSpec::default().to_documented_toml();
             match out {
                 Some(p) => {
                     std::fs::write(&p, text).with_context(|| format!("writing {}", p.display()))?

@@ -11,6 +11,26 @@ use crate::components::{
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
+/// The optional keys (section, key, what it holds): measured maps that
+/// replace the analytic laws, paths relative to the parameter file.
+const OPTIONAL_KEYS: [(&str, &str, &str); 3] = [
+    (
+        "engine",
+        "fuel_map_csv",
+        "measured H2 map, g/s over rad/s x Nm",
+    ),
+    (
+        "engine",
+        "nox_map_csv",
+        "measured NOx map, mg/s over rad/s x Nm",
+    ),
+    (
+        "machine",
+        "loss_map_csv",
+        "measured loss map, W over rad/s x Nm",
+    ),
+];
+
 /// Largest vehicle parameter file, bytes (1 MiB; the defaults take 3 KB).
 pub const MAX_VEHICLE_FILE_BYTES: u64 = 1 << 20;
 
@@ -149,9 +169,31 @@ impl VehicleSpec {
         Self::from_toml_str(text, path)
     }
 
-    /// The parameter set as TOML text (what `h2hev vehicle dump` prints).
+    /// The parameter set as TOML text.
     pub fn to_toml_string(&self) -> String {
         toml::to_string_pretty(self).expect("parameters serialise to TOML")
+    }
+
+    /// [`VehicleSpec::to_toml_string`] with every optional key that is not
+    /// set shown as a comment under its section (what `h2hev vehicle dump`
+    /// prints), so a user sees where measured maps go.
+    pub fn to_documented_toml(&self) -> String {
+        let mut out = String::new();
+        for line in self.to_toml_string().lines() {
+            out.push_str(line);
+            out.push('\n');
+            for (section, key, what) in OPTIONAL_KEYS {
+                let set = match key {
+                    "fuel_map_csv" => self.engine.fuel_map_csv.is_some(),
+                    "nox_map_csv" => self.engine.nox_map_csv.is_some(),
+                    _ => self.machine.loss_map_csv.is_some(),
+                };
+                if line == format!("[{section}]") && !set {
+                    out.push_str(&format!("# {key} = \"{key}.csv\"  # optional: {what}\n"));
+                }
+            }
+        }
+        out
     }
 
     /// Checks every parameter of every component against its physical range
@@ -173,5 +215,33 @@ impl VehicleSpec {
         }
         self.engine.validate()?;
         self.machine.validate()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_dump_shows_every_optional_key_and_still_loads() {
+        let text = VehicleSpec::default().to_documented_toml();
+        for key in ["fuel_map_csv", "nox_map_csv", "loss_map_csv"] {
+            assert!(text.contains(&format!("# {key} = ")), "{key} not shown");
+        }
+        let back = VehicleSpec::from_toml_str(&text, Path::new("dump.toml")).unwrap();
+        assert_eq!(
+            back.to_toml_string(),
+            VehicleSpec::default().to_toml_string()
+        );
+        let with_map = VehicleSpec {
+            machine: MachineSpec {
+                loss_map_csv: Some("loss.csv".into()),
+                ..MachineSpec::default()
+            },
+            ..VehicleSpec::default()
+        };
+        let text = with_map.to_documented_toml();
+        assert!(text.contains("loss_map_csv = \"loss.csv\""));
+        assert!(!text.contains("# loss_map_csv"));
     }
 }
