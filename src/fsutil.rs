@@ -1,5 +1,5 @@
 //! File utilities shared by the commands that write result folders: atomic
-//! writes and the content hash that identifies an input file.
+//! writes and the content hashes that identify an input file.
 
 use std::path::{Path, PathBuf};
 
@@ -60,6 +60,30 @@ pub fn fnv1a64_hex(bytes: &[u8]) -> String {
     format!("{:016x}", fnv1a64(bytes))
 }
 
+/// SHA-256 (FIPS 180-4) of `bytes` as 64 lower-case hex digits, the form
+/// `sha256sum` prints, so a recorded hash can be checked by hand.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    use sha2::Digest;
+    lower_hex(&sha2::Sha256::digest(bytes))
+}
+
+/// [`sha256_hex`] of a file's content, read as a stream (no size limit, no
+/// copy in memory).
+pub fn sha256_file(path: &Path) -> Result<String, FileError> {
+    use sha2::Digest;
+    let err = |cause| FileError {
+        path: path.display().to_string(),
+        cause,
+    };
+    let mut hasher = sha2::Sha256::new();
+    std::io::copy(&mut std::fs::File::open(path).map_err(err)?, &mut hasher).map_err(err)?;
+    Ok(lower_hex(&hasher.finalize()))
+}
+
+fn lower_hex(digest: &[u8]) -> String {
+    digest.iter().map(|b| format!("{b:02x}")).collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -70,6 +94,25 @@ mod tests {
         assert_eq!(fnv1a64(b"a"), 0xaf63_dc4c_8601_ec8c);
         assert_eq!(fnv1a64(b"foobar"), 0x8594_4171_f739_67e8);
         assert_eq!(fnv1a64_hex(b"a"), "af63dc4c8601ec8c");
+    }
+
+    #[test]
+    fn sha256_matches_reference_vectors() {
+        // FIPS 180-4 examples (also `printf abc | sha256sum`).
+        assert_eq!(
+            sha256_hex(b""),
+            "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855"
+        );
+        assert_eq!(
+            sha256_hex(b"abc"),
+            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
+        );
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("abc");
+        std::fs::write(&p, b"abc").unwrap();
+        assert_eq!(sha256_file(&p).unwrap(), sha256_hex(b"abc"));
+        let e = sha256_file(&dir.path().join("none")).unwrap_err().to_string();
+        assert!(e.contains("none"), "{e}");
     }
 
     #[test]

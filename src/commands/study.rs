@@ -85,6 +85,7 @@ pub fn run(a: StudyArgs) -> Result<ExitCode> {
         out_dir: a.out.clone(),
         archs,
         params,
+        vehicle_file: a.model.vehicle.clone(),
         settings,
         resume: a.resume,
         shard: a.shard,

@@ -73,25 +73,57 @@ pub enum IndexError {
 /// The rows of an index text (`#` comment lines skipped, fields trimmed),
 /// once its header is checked to hold every column of `required`.
 pub fn parse_index(text: &str, required: &[&str]) -> Result<Vec<IndexRow>, IndexError> {
+    Ok(parse_index_lines(text, required)?
+        .into_iter()
+        .map(|(_, row)| row)
+        .collect())
+}
+
+/// [`parse_index`] with the 1-based line of the text each row is on
+/// (comment lines counted).
+pub fn parse_index_lines(
+    text: &str,
+    required: &[&str],
+) -> Result<Vec<(u64, IndexRow)>, IndexError> {
+    // Comment lines (first byte `#`) emptied, the CSV reader skips empty
+    // lines but counts them, so the lines are those of the text (its own
+    // comment handling miscounts them).
+    let lines: Vec<&str> = crate::textfile::lines(text)
+        .map(|l| if l.starts_with('#') { "" } else { l })
+        .collect();
+    let text = lines.join("\n");
     let mut rdr = csv::ReaderBuilder::new()
-        .comment(Some(b'#'))
         .trim(csv::Trim::All)
         .from_reader(text.as_bytes());
     let headers = rdr
         .headers()
-        .map_err(|e| IndexError::Header(e.to_string()))?;
+        .map_err(|e| IndexError::Header(e.to_string()))?
+        .clone();
     if let Some(c) = required.iter().find(|c| !headers.iter().any(|h| h == **c)) {
         return Err(IndexError::MissingColumn(c.to_string()));
     }
-    rdr.deserialize()
+    rdr.records()
         .enumerate()
         .map(|(i, r)| {
-            r.map_err(|e| IndexError::Row {
-                row: i + 2,
-                reason: e.to_string(),
-            })
+            let bad = |reason: String| IndexError::Row { row: i + 2, reason };
+            let record = r.map_err(|e| bad(e.to_string()))?;
+            let after = record.position().map_or(1, |p| p.line());
+            let line = first_filled_line(&lines, after);
+            let row = record
+                .deserialize(Some(&headers))
+                .map_err(|e| bad(format!("{e} (line {line})")))?;
+            Ok((line, row))
         })
         .collect()
+}
+
+/// The first line from `from` (1-based) on that is not empty: where a
+/// record starts, as the CSV reader reports the line after the previous
+/// record, before the empty lines it skips.
+fn first_filled_line(lines: &[&str], from: u64) -> u64 {
+    let start = from.saturating_sub(1) as usize;
+    let skipped = lines.iter().skip(start).take_while(|l| l.is_empty()).count();
+    from + skipped as u64
 }
 
 /// The text of `index.csv`: [`INDEX_HEADER`] and one line per row, the lines
@@ -177,5 +209,13 @@ mod tests {
         assert_eq!(e, IndexError::MissingColumn("mission_id".into()));
         let e = parse_index("mission_id,duration_s\na,1\nb,fast\n", &["mission_id"]).unwrap_err();
         assert!(matches!(e, IndexError::Row { row: 3, .. }), "{e}");
+        assert!(e.to_string().ends_with("(line 3)"), "{e}");
+        let text = "# a set\nmission_id\r\n# more\ra\n\nb\n# last, no line break";
+        let lines: Vec<u64> = parse_index_lines(text, &["mission_id"])
+            .unwrap()
+            .into_iter()
+            .map(|(line, _)| line)
+            .collect();
+        assert_eq!(lines, [4, 6], "comment and blank lines are counted");
     }
 }

@@ -2,9 +2,10 @@
 //! `index.csv` files, as [`MissionInput`]s sorted by id.
 
 use super::{io_err, StudyError};
-use crate::cycle::index::parse_index;
+use crate::cycle::index::parse_index_lines;
 use crate::cycle::INDEX_FILE;
 use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 /// One mission to evaluate: its id (the file stem) and its cycle file.
@@ -42,24 +43,60 @@ fn is_csv(path: &Path) -> bool {
 }
 
 /// Missions of an `index.csv` ([`crate::cycle::index`]): column
-/// `mission_id`; the cycle of mission `m` is the file `m.csv` next to the index.
+/// `mission_id`, each id once; the cycle of mission `m` is the file `m.csv`
+/// next to the index (not a link to a file elsewhere, [`check_inside`]).
 pub fn read_index(path: &Path) -> Result<Vec<MissionInput>, StudyError> {
     let text = std::fs::read_to_string(path).map_err(io_err(path))?;
     let bad = |reason: String| StudyError::Index {
         path: path.display().to_string(),
         reason,
     };
-    let rows = parse_index(&text, &["mission_id"]).map_err(|e| bad(e.to_string()))?;
+    let rows = parse_index_lines(&text, &["mission_id"]).map_err(|e| bad(e.to_string()))?;
     let dir = path.parent().unwrap_or(Path::new("."));
+    let mut lines: HashMap<String, u64> = HashMap::with_capacity(rows.len());
     let mut out = Vec::with_capacity(rows.len());
-    for (i, row) in rows.into_iter().enumerate() {
-        check_id(&row.mission_id).map_err(|r| bad(format!("row {}: {r}", i + 2)))?;
-        out.push(MissionInput {
-            path: dir.join(format!("{}.csv", row.mission_id)),
-            id: row.mission_id,
-        });
+    for (line, row) in rows {
+        let id = row.mission_id;
+        check_id(&id).map_err(|r| bad(format!("line {line}: {r}")))?;
+        if let Some(first) = lines.insert(id.clone(), line) {
+            return Err(bad(format!(
+                "mission id `{id}` is on line {first} and on line {line}; list every mission once"
+            )));
+        }
+        let file = dir.join(format!("{id}.csv"));
+        check_inside(dir, &file)?;
+        out.push(MissionInput { path: file, id });
     }
     Ok(out)
+}
+
+/// Refuses a cycle file of a folder (or of an index) that is a symbolic
+/// link to a file outside that folder, or to nothing: a folder's missions
+/// are the files in it. Links within the folder are followed.
+fn check_inside(dir: &Path, file: &Path) -> Result<(), StudyError> {
+    let is_link = std::fs::symlink_metadata(file).is_ok_and(|m| m.file_type().is_symlink());
+    if !is_link {
+        return Ok(());
+    }
+    let folder = if dir.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        dir
+    };
+    let target = file.canonicalize();
+    if let (Ok(t), Ok(d)) = (&target, folder.canonicalize()) {
+        if t.starts_with(&d) {
+            return Ok(());
+        }
+    }
+    Err(StudyError::LinkOutside {
+        path: file.display().to_string(),
+        target: target.map_or_else(
+            |_| "a file that does not exist".into(),
+            |t| t.display().to_string(),
+        ),
+        folder: folder.display().to_string(),
+    })
 }
 
 /// The missions of the inputs, sorted by id: cycle files, folders (every
@@ -113,15 +150,20 @@ pub fn collect_inputs(paths: &[PathBuf]) -> Result<Vec<MissionInput>, StudyError
     Ok(out)
 }
 
-/// Every `*.csv` of a folder but its `index.csv`, by file name.
+/// Every `*.csv` file of a folder but its `index.csv`, by file name; a link
+/// to a file outside the folder is refused ([`check_inside`]).
 fn folder_inputs(dir: &Path) -> Result<Vec<MissionInput>, StudyError> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
         .map_err(io_err(dir))?
         .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|f| f.is_file() && is_csv(f))
+        .filter(|f| is_csv(f))
         .filter(|f| f.file_name().and_then(|n| n.to_str()) != Some(INDEX_FILE))
         .collect();
     files.sort();
+    for f in &files {
+        check_inside(dir, f)?;
+    }
+    files.retain(|f| f.is_file());
     files
         .into_iter()
         .map(|f| {
@@ -165,6 +207,57 @@ mod tests {
         assert!(e.contains("no `mission_id` column in the header"), "{e}");
         std::fs::write(&p, "mission_id\nok\n.hidden\n").unwrap();
         let e = read_index(&p).unwrap_err().to_string();
-        assert!(e.contains("row 3"), "{e}");
+        assert!(e.contains("line 3"), "{e}");
+    }
+
+    #[test]
+    fn a_mission_listed_twice_in_an_index_names_both_lines() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join(INDEX_FILE);
+        std::fs::write(&p, "# set\nmission_id\nm1\nm2\nm1\n").unwrap();
+        let e = read_index(&p).unwrap_err().to_string();
+        assert_eq!(
+            e,
+            format!(
+                "{}: mission id `m1` is on line 3 and on line 5; list every mission once",
+                p.display()
+            )
+        );
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn links_to_files_outside_the_folder_are_refused() {
+        use std::os::unix::fs::symlink;
+        let tmp = tempfile::tempdir().unwrap();
+        let (set, elsewhere) = (tmp.path().join("set"), tmp.path().join("elsewhere"));
+        std::fs::create_dir_all(&set).unwrap();
+        std::fs::create_dir_all(&elsewhere).unwrap();
+        std::fs::write(set.join("a.csv"), "x").unwrap();
+        std::fs::write(elsewhere.join("secret.csv"), "x").unwrap();
+        symlink(set.join("a.csv"), set.join("b.csv")).unwrap();
+        let ids: Vec<String> = folder_inputs(&set).unwrap().into_iter().map(|m| m.id).collect();
+        assert_eq!(ids, ["a", "b"], "a link inside the folder is a mission");
+        symlink(elsewhere.join("secret.csv"), set.join("c.csv")).unwrap();
+        let e = folder_inputs(&set).unwrap_err().to_string();
+        let target = elsewhere.join("secret.csv").canonicalize().unwrap();
+        assert!(
+            e.starts_with(&format!(
+                "{} is a symbolic link to {}, outside {}",
+                set.join("c.csv").display(),
+                target.display(),
+                set.display()
+            )),
+            "{e}"
+        );
+        std::fs::remove_file(set.join("c.csv")).unwrap();
+        symlink(tmp.path().join("gone.csv"), set.join("d.csv")).unwrap();
+        let e = folder_inputs(&set).unwrap_err().to_string();
+        assert!(e.contains("a file that does not exist"), "{e}");
+        std::fs::remove_file(set.join("d.csv")).unwrap();
+        symlink(elsewhere.join("secret.csv"), set.join("secret.csv")).unwrap();
+        std::fs::write(set.join(INDEX_FILE), "mission_id\na\nsecret\n").unwrap();
+        let e = read_index(&set.join(INDEX_FILE)).unwrap_err().to_string();
+        assert!(e.contains("secret.csv is a symbolic link"), "{e}");
     }
 }

@@ -3,9 +3,10 @@
 
 use super::inputs::MissionInput;
 use super::shard::Shard;
+use super::sources::VehicleSource;
 use super::{io_err, StudyError};
 use crate::evaluate::Settings;
-use crate::fsutil::fnv1a64_hex;
+use crate::fsutil::{fnv1a64_hex, sha256_hex};
 use crate::vehicle::{Arch, VehicleParams};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -17,8 +18,12 @@ pub struct ManifestInput {
     pub mission_id: String,
     /// The cycle file as given.
     pub path: String,
-    /// FNV-1a 64-bit hash of its bytes (None when unreadable).
+    /// FNV-1a 64-bit hash of its bytes (None when unreadable), as in the rows.
     pub fnv1a64: Option<String>,
+    /// SHA-256 of its bytes, lower-case hex as `sha256sum` prints it (None
+    /// when unreadable, or in a manifest of an older h2hev).
+    #[serde(default)]
+    pub sha256: Option<String>,
     /// Seed from its metadata.
     pub seed: Option<String>,
 }
@@ -53,6 +58,10 @@ pub struct Manifest {
     pub grid: GridSizes,
     /// Vehicle parameters.
     pub params: serde_json::Value,
+    /// The files the vehicle parameters come from, with their SHA-256
+    /// ([`VehicleSource::NotRecorded`] in a manifest of an older h2hev).
+    #[serde(default)]
+    pub vehicle: VehicleSource,
     /// Inputs of this shard.
     pub inputs: Vec<ManifestInput>,
     /// Distinct seeds of the inputs.
@@ -62,8 +71,10 @@ pub struct Manifest {
 }
 
 /// The parts of a [`Manifest`] that make two studies one: shards with the
-/// same identity can be merged into one table.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// same identity can be merged into one table. The vehicle sources agree
+/// when their files have the same hashes ([`VehicleSource::same_content`]),
+/// wherever the files were.
+#[derive(Clone, Copy, Debug)]
 pub struct Identity<'a> {
     /// Architectures.
     pub archs: &'a [Arch],
@@ -71,16 +82,29 @@ pub struct Identity<'a> {
     pub settings: &'a Settings,
     /// Vehicle parameters.
     pub params: &'a serde_json::Value,
+    /// The files of the vehicle parameters.
+    pub vehicle: &'a VehicleSource,
+}
+
+impl PartialEq for Identity<'_> {
+    fn eq(&self, other: &Self) -> bool {
+        self.archs == other.archs
+            && self.settings == other.settings
+            && self.params == other.params
+            && self.vehicle.same_content(other.vehicle)
+    }
 }
 
 impl Manifest {
     /// The manifest of a run over `selected` (this shard's missions) of
-    /// `total` missions: the inputs are hashed and their seeds read here.
+    /// `total` missions, with parameters `params` from `vehicle`: the inputs
+    /// are hashed and their seeds read here.
     pub fn new(
         archs: &[Arch],
         shard: Shard,
         settings: &Settings,
         params: &VehicleParams,
+        vehicle: VehicleSource,
         selected: &[MissionInput],
         total: usize,
     ) -> Self {
@@ -105,6 +129,7 @@ impl Manifest {
                 min_front_points: s.sweep.min_points,
             },
             params: serde_json::to_value(params.spec()).unwrap_or(serde_json::Value::Null),
+            vehicle,
             inputs,
             seeds,
             missions_total: total,
@@ -132,23 +157,28 @@ impl Manifest {
             archs: &self.archs,
             settings: &self.settings,
             params: &self.params,
+            vehicle: &self.vehicle,
         }
     }
 
     /// The first part in which a resumed run (`self`) differs from the run
-    /// that wrote `old`, as the words of an error message.
-    pub fn resume_mismatch(&self, old: &Manifest) -> Option<&'static str> {
-        if old.archs != self.archs {
-            Some("architecture list (--arch)")
+    /// that wrote `old`, as the words of an error message: the files of the
+    /// vehicle parameters are compared by their SHA-256 before the values.
+    pub fn resume_mismatch(&self, old: &Manifest) -> Option<String> {
+        let part = if old.archs != self.archs {
+            "architecture list (--arch)"
         } else if old.shard != self.shard {
-            Some("shard (--shard)")
+            "shard (--shard)"
         } else if old.settings != self.settings {
-            Some("grid or DP settings")
+            "grid or DP settings"
+        } else if let Some(files) = self.vehicle.resume_mismatch(&old.vehicle) {
+            return Some(files);
         } else if old.params != self.params {
-            Some("vehicle parameter set (--vehicle)")
+            "vehicle parameter set (--vehicle)"
         } else {
-            None
-        }
+            return None;
+        };
+        Some(part.into())
     }
 }
 
@@ -160,6 +190,7 @@ impl ManifestInput {
             mission_id: m.id.clone(),
             path: m.path.display().to_string(),
             fnv1a64: bytes.as_deref().map(fnv1a64_hex),
+            sha256: bytes.as_deref().map(sha256_hex),
             seed: bytes
                 .as_deref()
                 .and_then(|b| metadata_seed(&String::from_utf8_lossy(b))),
@@ -194,11 +225,20 @@ mod tests {
     fn resume_names_the_first_differing_part() {
         let params = VehicleParams::default();
         let settings = Settings::standard();
-        let m = Manifest::new(&[Arch::Mixed], Shard::ALL, &settings, &params, &[], 0);
+        let source = VehicleSource::BuiltInDefaults;
+        let m = Manifest::new(
+            &[Arch::Mixed],
+            Shard::ALL,
+            &settings,
+            &params,
+            source,
+            &[],
+            0,
+        );
         assert_eq!(m.resume_mismatch(&m), None);
         let mut other = m.clone();
         other.shard = Shard::new(1, 2).unwrap();
-        assert_eq!(m.resume_mismatch(&other), Some("shard (--shard)"));
+        assert_eq!(m.resume_mismatch(&other).as_deref(), Some("shard (--shard)"));
         assert_eq!(m.identity(), other.identity());
         other.archs = vec![Arch::Series];
         assert_ne!(m.identity(), other.identity());

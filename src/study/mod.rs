@@ -13,31 +13,42 @@
 //!   mission-id order at the end;
 //! - `failures.csv`: `mission_id,input,reason` of the missions that failed;
 //! - `manifest.json`: parameters, settings, grid sizes, version, inputs
-//!   (path and FNV-1a 64-bit hash of each cycle file), seeds and shard.
+//!   (path, FNV-1a 64-bit and SHA-256 hash of each cycle file), the vehicle
+//!   parameter file and its measured maps with their SHA-256 (or the
+//!   built-in defaults), seeds and shard;
+//! - `.lock`: the exclusive lock of the folder ([`lock`]), held for the
+//!   whole run, so a second study on the same folder is refused at once.
 //!
-//! A resumed study skips every mission that has a row file whose input hash
-//! matches the current file, so an interrupt loses no row and duplicates
-//! none. Missions are evaluated in parallel but every result is computed
+//! A resumed study must have the architectures, shard, settings, vehicle
+//! parameters and vehicle/map file hashes of its manifest; it skips every
+//! mission that has a row file whose input hash matches the current file,
+//! so an interrupt loses no row and duplicates none, and a changed cycle
+//! file is evaluated again. `--resume` on a folder without a manifest is a
+//! fresh start, refused when the folder already holds results. Missions are evaluated in parallel but every result is computed
 //! independently and written in id order, so the files do not depend on the
 //! thread count. A mission fails as a whole when any of its architectures
 //! fails, so all architectures are compared on the same missions.
 //!
 //! The modules: [`inputs`] (which missions), [`shard`] (which share of
 //! them), [`rows`] (the row files), [`manifest`] (what reproduces a run),
-//! [`dir`] (the folder layout, for every command that reads a study) and
+//! [`sources`] (the hashed vehicle files), [`dir`] (the folder layout, for
+//! every command that reads a study), [`lock`] (one writer per folder) and
 //! [`run`] (the loop). File utilities are in [`crate::fsutil`].
 
 pub mod dir;
 pub mod inputs;
+pub mod lock;
 pub mod manifest;
 pub mod rows;
 pub mod run;
 pub mod shard;
+pub mod sources;
 
 pub use crate::cycle::INDEX_FILE;
 pub use crate::fsutil::{fnv1a64, fnv1a64_hex};
 pub use dir::{front_file_name, StudyDir};
 pub use inputs::{collect_inputs, read_index, MissionInput};
+pub use lock::{LockHolder, StudyLock, LOCK_FILE};
 pub use manifest::{GridSizes, Identity, Manifest, ManifestInput};
 pub use rows::{
     failures_to_csv, read_rows, row_header, rows_from_csv, rows_to_csv, Failure, RowFeatures,
@@ -47,6 +58,7 @@ pub use run::{
     evaluate_input, family_of, run_study, MissionOutput, Progress, StudyConfig, StudySummary,
 };
 pub use shard::Shard;
+pub use sources::{HashedFile, VehicleSource};
 
 use std::path::Path;
 
@@ -88,12 +100,38 @@ pub enum StudyError {
         /// Second input.
         second: String,
     },
+    /// A cycle file of a folder is a link to a file outside it.
+    #[error("{path} is a symbolic link to {target}, outside {folder}; the cycle files of a folder or of an index.csv must lie in that folder: copy the file in, or give it as an input of its own")]
+    LinkOutside {
+        /// The link.
+        path: String,
+        /// What it points to.
+        target: String,
+        /// The folder.
+        folder: String,
+    },
     /// No input mission.
     #[error("no cycle files found in the inputs")]
     NoInputs,
     /// The output folder already holds results.
     #[error("{path} already holds results ({what}); use --resume to continue that study or choose another output folder")]
     OutputNotEmpty {
+        /// The folder.
+        path: String,
+        /// What was found.
+        what: String,
+    },
+    /// Another process holds the lock of the output folder.
+    #[error("another h2hev study ({holder}) holds {path}; wait for it or choose another --out")]
+    Locked {
+        /// The lock file.
+        path: String,
+        /// Its holder: process id and start time.
+        holder: String,
+    },
+    /// `--resume` on a folder that holds results but no manifest.
+    #[error("{path} holds results ({what}) but no manifest.json, so the settings they were computed with are unknown and they cannot be resumed; start a new --out, or remove them (rows/, fronts/, missions.csv, failures.csv) to start afresh in this folder")]
+    NoManifest {
         /// The folder.
         path: String,
         /// What was found.

@@ -4,11 +4,13 @@
 
 use super::dir::StudyDir;
 use super::inputs::MissionInput;
+use super::lock::StudyLock;
 use super::manifest::Manifest;
 use super::rows::{
     failures_to_csv, read_rows, rows_to_csv, Failure, RowFeatures, RowKey, StudyRow,
 };
 use super::shard::Shard;
+use super::sources::VehicleSource;
 use super::{write_atomic, StudyError};
 use crate::cycle::{Cycle, CycleError, MAX_FILE_BYTES};
 use crate::evaluate::{evaluate_mission, Settings};
@@ -30,6 +32,9 @@ pub struct StudyConfig {
     pub archs: Vec<Arch>,
     /// Vehicle parameters.
     pub params: VehicleParams,
+    /// The file `params` was loaded from (`None`: the built-in defaults);
+    /// it and the maps it names are hashed into the manifest.
+    pub vehicle_file: Option<PathBuf>,
     /// Numerical settings.
     pub settings: Settings,
     /// Continue a study in `out_dir`.
@@ -196,7 +201,7 @@ fn check_resumable(dir: &StudyDir, new: &Manifest) -> Result<(), StudyError> {
     match new.resume_mismatch(&old) {
         Some(what) => Err(StudyError::ManifestMismatch {
             path: path.display().to_string(),
-            what: what.into(),
+            what,
         }),
         None => Ok(()),
     }
@@ -212,19 +217,24 @@ fn write_mission(dir: &StudyDir, id: &str, out: &MissionOutput) -> Result<(), St
 
 /// Runs (or resumes) a study over `inputs` (sorted by id, see
 /// [`collect_inputs`]) and writes its folder; `progress` sees every event.
+/// The folder is locked ([`StudyLock`]) before anything in it is read and
+/// until the run returns.
 pub fn run_study(
     cfg: &StudyConfig,
     inputs: &[MissionInput],
     progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<StudySummary, StudyError> {
+    let _lock = StudyLock::acquire(&cfg.out_dir)?;
     let dir = StudyDir(cfg.out_dir.clone());
     dir.prepare(cfg.resume)?;
     let selected = cfg.shard.select(inputs);
+    let vehicle = VehicleSource::of(cfg.vehicle_file.as_deref(), &cfg.params)?;
     let manifest = Manifest::new(
         &cfg.archs,
         cfg.shard,
         &cfg.settings,
         &cfg.params,
+        vehicle,
         &selected,
         inputs.len(),
     );

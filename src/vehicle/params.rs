@@ -5,7 +5,7 @@
 
 use super::spec::{Masses, ParamsError, VehicleSpec};
 use crate::components::{Battery, Driveline, Engine, Machine, ParamError, Road};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// The complete, prepared parameter set.
 #[derive(Clone, Debug)]
@@ -74,8 +74,22 @@ impl VehicleParams {
     /// Loads a parameter file ([`VehicleSpec::load`]) and builds the model;
     /// map paths are relative to the file's folder.
     pub fn load(path: &Path) -> Result<Self, ParamsError> {
-        let base = path.parent().unwrap_or(Path::new("."));
-        Self::new(VehicleSpec::load(path)?, base, path)
+        Self::new(VehicleSpec::load(path)?, map_dir(path), path)
+    }
+
+    /// The measured-map files named by a parameter set loaded from `file`
+    /// ([`VehicleParams::load`]), with their keys, as paths relative to the
+    /// folder of `file`, in the order engine fuel, engine NOx, machine loss.
+    pub fn map_files(&self, file: &Path) -> Vec<(&'static str, PathBuf)> {
+        let (engine, machine) = (self.engine.spec(), self.machine.spec());
+        [
+            ("engine.fuel_map_csv", &engine.fuel_map_csv),
+            ("engine.nox_map_csv", &engine.nox_map_csv),
+            ("machine.loss_map_csv", &machine.loss_map_csv),
+        ]
+        .into_iter()
+        .filter_map(|(key, p)| p.as_ref().map(|p| (key, map_dir(file).join(p))))
+        .collect()
     }
 
     /// The parameter set this model was built from.
@@ -101,6 +115,11 @@ impl VehicleParams {
     pub fn validate(&self) -> Result<(), ParamError> {
         self.spec().validate()
     }
+}
+
+/// The folder that measured-map paths of a parameter file are relative to.
+fn map_dir(file: &Path) -> &Path {
+    file.parent().unwrap_or(Path::new("."))
 }
 
 #[cfg(test)]
