@@ -32,6 +32,7 @@ pub enum Command {
     /// Benchmarks: DP throughput and front wall time, or the DPM example.
     Bench(BenchArgs),
     /// Evaluate many missions (resumable, shardable): rows, fronts, manifest.
+    #[command(after_help = STUDY_HELP)]
     Study(StudyArgs),
     /// Merge study results (shards) and print KPI tables and statistics.
     Table(TableArgs),
@@ -235,6 +236,18 @@ pub struct FrontArgs {
     pub grid: GridArgs,
 }
 
+/// The rules of a study folder, after the options of `h2hev study --help`.
+const STUDY_HELP: &str = "\
+Lock: the run holds an exclusive lock on OUT/.lock (the operating system's, released when the \
+process ends, also when it is killed); a second study on the same --out, --resume too, exits \
+with code 2: \"another h2hev study (pid N, started ...) holds OUT/.lock\".
+Hashes: manifest.json records the SHA-256 of every cycle file, of the --vehicle file and of \
+every map it names (or \"built_in_defaults\" without --vehicle), as sha256sum prints them.
+Resume: --resume needs the same --arch, --shard, grid, vehicle parameters and file hashes as \
+the manifest (a changed file is named with both hashes); a mission whose cycle file changed is \
+evaluated again; an absent or empty folder starts afresh; a folder with results but no \
+manifest.json is refused.";
+
 /// `h2hev study`
 #[derive(Args, Debug)]
 pub struct StudyArgs {
@@ -247,7 +260,8 @@ pub struct StudyArgs {
     /// Architectures: a comma-separated list of mixed, series, parallel, or all.
     #[arg(long, default_value = "all")]
     pub arch: String,
-    /// Continue an interrupted study in --out: missions with results are skipped.
+    /// Continue an interrupted study in --out: missions with results are skipped
+    /// (same options and vehicle/map files required; see below).
     #[arg(long)]
     pub resume: bool,
     /// Evaluate only share i of n (1-based), e.g. 2/4; merge the shards with `h2hev table`.

@@ -111,7 +111,9 @@ mod tests {
         let p = dir.path().join("abc");
         std::fs::write(&p, b"abc").unwrap();
         assert_eq!(sha256_file(&p).unwrap(), sha256_hex(b"abc"));
-        let e = sha256_file(&dir.path().join("none")).unwrap_err().to_string();
+        let e = sha256_file(&dir.path().join("none"))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("none"), "{e}");
     }
 

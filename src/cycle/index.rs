@@ -122,7 +122,11 @@ pub fn parse_index_lines(
 /// record, before the empty lines it skips.
 fn first_filled_line(lines: &[&str], from: u64) -> u64 {
     let start = from.saturating_sub(1) as usize;
-    let skipped = lines.iter().skip(start).take_while(|l| l.is_empty()).count();
+    let skipped = lines
+        .iter()
+        .skip(start)
+        .take_while(|l| l.is_empty())
+        .count();
     from + skipped as u64
 }
 

@@ -213,7 +213,10 @@ mod tests {
         std::fs::write(d.row_file("m1"), "x").unwrap();
         let e = d.prepare(true).unwrap_err().to_string();
         assert!(
-            e.starts_with(&format!("{} holds results (rows/m1.csv) but no manifest.json", d.0.display())),
+            e.starts_with(&format!(
+                "{} holds results (rows/m1.csv) but no manifest.json",
+                d.0.display()
+            )),
             "{e}"
         );
         assert!(e.contains("start a new --out, or remove them"), "{e}");

@@ -236,7 +236,11 @@ mod tests {
         std::fs::write(set.join("a.csv"), "x").unwrap();
         std::fs::write(elsewhere.join("secret.csv"), "x").unwrap();
         symlink(set.join("a.csv"), set.join("b.csv")).unwrap();
-        let ids: Vec<String> = folder_inputs(&set).unwrap().into_iter().map(|m| m.id).collect();
+        let ids: Vec<String> = folder_inputs(&set)
+            .unwrap()
+            .into_iter()
+            .map(|m| m.id)
+            .collect();
         assert_eq!(ids, ["a", "b"], "a link inside the folder is a mission");
         symlink(elsewhere.join("secret.csv"), set.join("c.csv")).unwrap();
         let e = folder_inputs(&set).unwrap_err().to_string();

@@ -238,11 +238,33 @@ mod tests {
         assert_eq!(m.resume_mismatch(&m), None);
         let mut other = m.clone();
         other.shard = Shard::new(1, 2).unwrap();
-        assert_eq!(m.resume_mismatch(&other).as_deref(), Some("shard (--shard)"));
+        assert_eq!(
+            m.resume_mismatch(&other).as_deref(),
+            Some("shard (--shard)")
+        );
         assert_eq!(m.identity(), other.identity());
         other.archs = vec![Arch::Series];
         assert_ne!(m.identity(), other.identity());
         let back: Manifest = serde_json::from_str(&m.to_json()).unwrap();
         assert_eq!(back.identity(), m.identity());
+    }
+
+    #[test]
+    fn a_manifest_without_hashes_reads_as_not_recorded() {
+        let m = Manifest::new(
+            &[Arch::Mixed],
+            Shard::ALL,
+            &Settings::standard(),
+            &VehicleParams::default(),
+            VehicleSource::BuiltInDefaults,
+            &[],
+            0,
+        );
+        let mut json: serde_json::Value = serde_json::from_str(&m.to_json()).unwrap();
+        json.as_object_mut().unwrap().remove("vehicle");
+        let old: Manifest = serde_json::from_value(json).unwrap();
+        assert_eq!(old.vehicle, VehicleSource::NotRecorded);
+        assert_eq!(m.resume_mismatch(&old), None, "the defaults name no file");
+        assert_eq!(old.identity(), m.identity());
     }
 }

@@ -24,9 +24,9 @@
 //! mission that has a row file whose input hash matches the current file,
 //! so an interrupt loses no row and duplicates none, and a changed cycle
 //! file is evaluated again. `--resume` on a folder without a manifest is a
-//! fresh start, refused when the folder already holds results. Missions are evaluated in parallel but every result is computed
-//! independently and written in id order, so the files do not depend on the
-//! thread count. A mission fails as a whole when any of its architectures
+//! fresh start, refused when the folder already holds results. Missions are
+//! evaluated in parallel but every result is computed independently and
+//! written in id order, so the files do not depend on the thread count. A mission fails as a whole when any of its architectures
 //! fails, so all architectures are compared on the same missions.
 //!
 //! The modules: [`inputs`] (which missions), [`shard`] (which share of

@@ -94,7 +94,9 @@ impl VehicleSource {
     pub fn resume_mismatch(&self, old: &Self) -> Option<String> {
         let describe = |s: &Self| match s {
             VehicleSource::BuiltInDefaults => "the built-in defaults".to_string(),
-            VehicleSource::File { files } => files[0].path.clone(),
+            VehicleSource::File { files } => files
+                .first()
+                .map_or_else(|| "a vehicle file".into(), |f| f.path.clone()),
             VehicleSource::NotRecorded => {
                 "a source not recorded (a manifest of an older h2hev, without SHA-256 hashes)"
                     .to_string()
@@ -135,7 +137,12 @@ fn first_change(was: &[HashedFile], now: &[HashedFile]) -> Option<String> {
     }
     was.iter()
         .find(|w| !now.iter().any(|n| n.key == w.key))
-        .map(|w| format!("{}: {} was named when the study was run, not now", w.key, w.path))
+        .map(|w| {
+            format!(
+                "{}: {} was named when the study was run, not now",
+                w.key, w.path
+            )
+        })
 }
 
 #[cfg(test)]
@@ -167,9 +174,15 @@ mod tests {
         let keys: Vec<&str> = files.iter().map(|f| f.key.as_str()).collect();
         assert_eq!(keys, [VEHICLE_KEY, "machine.loss_map_csv"]);
         assert_eq!(files[1].sha256, sha256_hex(MAP.as_bytes()));
-        assert_eq!(files[1].path, tmp.path().join("loss.csv").display().to_string());
+        assert_eq!(
+            files[1].path,
+            tmp.path().join("loss.csv").display().to_string()
+        );
         let json = serde_json::to_string(&s).unwrap();
-        assert!(json.starts_with(r#"{"source":"file","files":[{"key":"vehicle""#), "{json}");
+        assert!(
+            json.starts_with(r#"{"source":"file","files":[{"key":"vehicle""#),
+            "{json}"
+        );
         let defaults = VehicleSource::of(None, &VehicleParams::default()).unwrap();
         assert_eq!(
             serde_json::to_string(&defaults).unwrap(),
@@ -204,7 +217,10 @@ mod tests {
         let defaults = VehicleSource::BuiltInDefaults;
         let unknown = VehicleSource::NotRecorded;
         let m = file.resume_mismatch(&defaults).unwrap();
-        assert!(m.contains("the built-in defaults when the study was run"), "{m}");
+        assert!(
+            m.contains("the built-in defaults when the study was run"),
+            "{m}"
+        );
         assert!(m.ends_with("v.toml now"), "{m}");
         assert_eq!(defaults.resume_mismatch(&unknown), None);
         let m = file.resume_mismatch(&unknown).unwrap();
