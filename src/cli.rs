@@ -287,6 +287,8 @@ pub enum TableFormat {
     Csv,
     /// LaTeX (booktabs).
     Tex,
+    /// One JSON document: KPIs (fractions), statistics and the counts of unused rows.
+    Json,
 }
 
 /// Which tables `h2hev table` prints.
@@ -315,6 +317,10 @@ pub struct TableArgs {
     /// Also write the merged rows to this file (the format of missions.csv).
     #[arg(long)]
     pub merged: Option<PathBuf>,
+    /// Make the table even when shards are missing or unfinished (warns and
+    /// says what is missing); without it such results are refused.
+    #[arg(long)]
+    pub allow_partial: bool,
 }
 
 /// `h2hev plot ...`

@@ -2,74 +2,94 @@
 
 use crate::cli::{TableArgs, TableFormat, TableKind};
 use anyhow::{Context, Result};
-use h2hev::report::tables::{group_stats, kpi_table, merge_rows, stats_table, Format};
-use h2hev::study::{read_rows, rows_to_csv, Manifest, StudyDir, StudyRow};
-use std::path::{Path, PathBuf};
+use h2hev::report::tables::{
+    coverage, group_stats, json_report, kpi_table, merge_results, stats_table, unused_notes,
+    Format, Merged,
+};
+use h2hev::study::{load_results, table_rows_to_csv, Completeness, StudyRow};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
-/// The manifest of a study folder, if it has one (a `missions.csv` given
-/// directly has none).
-fn manifest_of(dir: &Path) -> Result<Option<Manifest>> {
-    let m = StudyDir(dir.to_path_buf()).manifest();
-    if !dir.is_dir() || !m.exists() {
-        return Ok(None);
-    }
-    Ok(Some(Manifest::read(&m)?))
+/// Reads, checks and merges study folders (shards); also returns what is
+/// missing (only with [`Completeness::Partial`]), in words.
+fn merged(dirs: &[PathBuf], completeness: Completeness) -> Result<(Merged, Vec<String>)> {
+    let loaded = load_results(dirs, completeness)?;
+    let gaps = loaded.gaps.iter().map(ToString::to_string).collect();
+    Ok((merge_results(loaded.sets)?, gaps))
 }
 
-/// Reads and merges the rows of study folders (shards); studies with
-/// different settings, parameters or architectures are not merged.
+/// The merged rows of whole, finished studies.
 pub fn merged_rows(dirs: &[PathBuf]) -> Result<Vec<StudyRow>> {
-    let mut first: Option<(PathBuf, Manifest)> = None;
-    let mut sets = Vec::new();
-    for d in dirs {
-        if let Some(m) = manifest_of(d)? {
-            match &first {
-                Some((f, v)) if v.identity() != m.identity() => anyhow::bail!(
-                    "{} and {} were run with different settings, vehicle parameters or architectures; they cannot be merged",
-                    f.display(),
-                    d.display()
-                ),
-                Some(_) => {}
-                None => first = Some((d.clone(), m)),
-            }
-        }
-        let p = StudyDir::missions_of(d);
-        let rows = read_rows(&p).with_context(|| {
-            format!(
-                "reading the results of {} (is it a study folder?)",
-                d.display()
-            )
-        })?;
-        sets.push((p.display().to_string(), rows));
+    let (m, _) = merged(dirs, Completeness::Whole)?;
+    Ok(m.rows.into_iter().map(|r| r.row).collect())
+}
+
+/// The notes under a table: a title line, then one line per note.
+fn print_notes(notes: &[String], format: Format) {
+    if notes.is_empty() {
+        return;
     }
-    Ok(merge_rows(sets)?)
+    let title = "Rows not used (n = rows used of rows expected, over all missions):";
+    match format {
+        Format::Markdown => {
+            println!("\n{title}\n");
+            notes.iter().for_each(|n| println!("- {n}"));
+        }
+        Format::Tex => {
+            println!("% {title}");
+            notes.iter().for_each(|n| println!("% {n}"));
+        }
+        Format::Csv => notes.iter().for_each(|n| eprintln!("table: note: {n}")),
+    }
 }
 
 pub fn run(a: TableArgs) -> Result<ExitCode> {
-    let rows = merged_rows(&a.dirs)?;
+    let completeness = match a.allow_partial {
+        true => Completeness::Partial,
+        false => Completeness::Whole,
+    };
+    let (m, gaps) = merged(&a.dirs, completeness)?;
+    for g in &gaps {
+        eprintln!("table: warning: the results are partial: {g}");
+    }
     if let Some(p) = &a.merged {
-        std::fs::write(p, rows_to_csv(&rows))
+        std::fs::write(p, table_rows_to_csv(&m.rows))
             .with_context(|| format!("writing {}", p.display()))?;
     }
-    let format = match a.format {
-        TableFormat::Md => Format::Markdown,
-        TableFormat::Csv => Format::Csv,
-        TableFormat::Tex => Format::Tex,
-    };
-    let mut missions: Vec<&str> = rows.iter().map(|r| r.key.mission_id.as_str()).collect();
+    let mut missions: Vec<&str> = m
+        .rows
+        .iter()
+        .map(|r| r.row.key.mission_id.as_str())
+        .collect();
     missions.dedup();
     let show_kpis = a.table != TableKind::Stats;
     let show_stats =
         a.table == TableKind::Stats || (a.table == TableKind::Both && missions.len() > 1);
+    let stats = show_stats.then(|| group_stats(&m));
+    let cov = coverage(&m);
+    let format = match a.format {
+        TableFormat::Md => Format::Markdown,
+        TableFormat::Csv => Format::Csv,
+        TableFormat::Tex => Format::Tex,
+        TableFormat::Json => {
+            print!(
+                "{}",
+                json_report(&m, show_kpis, stats.as_deref(), &cov, &gaps)
+            );
+            return Ok(ExitCode::SUCCESS);
+        }
+    };
     if show_kpis {
-        print!("{}", kpi_table(&rows).render(format));
+        print!("{}", kpi_table(&m.rows).render(format));
     }
-    if show_kpis && show_stats {
-        println!();
+    if let Some(s) = &stats {
+        if show_kpis {
+            println!();
+        }
+        print!("{}", stats_table(s).render(format));
     }
-    if show_stats {
-        print!("{}", stats_table(&group_stats(&rows)).render(format));
-    }
+    let mut notes = unused_notes(&cov);
+    notes.extend(gaps.iter().map(|g| format!("not in the table: {g}")));
+    print_notes(&notes, format);
     Ok(ExitCode::SUCCESS)
 }

@@ -176,6 +176,20 @@ fn folder_inputs(dir: &Path) -> Result<Vec<MissionInput>, StudyError> {
         .collect()
 }
 
+/// The family of a mission: the metadata value `network`, else `family`
+/// (looked up by `meta`), else the name of the folder holding its cycle file.
+pub fn family_from(meta: impl Fn(&str) -> Option<String>, path: &Path) -> String {
+    meta("network")
+        .or_else(|| meta("family"))
+        .or_else(|| {
+            path.canonicalize()
+                .ok()
+                .and_then(|p| p.parent().and_then(|d| d.file_name()).map(|n| n.to_owned()))
+                .and_then(|n| n.to_str().map(str::to_string))
+        })
+        .unwrap_or_default()
+}
+
 fn same_file(a: &Path, b: &Path) -> bool {
     match (a.canonicalize(), b.canonicalize()) {
         (Ok(x), Ok(y)) => x == y,

@@ -1,7 +1,7 @@
 //! `manifest.json`: what is needed to reproduce a study, and the parts of it
 //! that must agree for a study to be resumed or its shards merged.
 
-use super::inputs::MissionInput;
+use super::inputs::{family_from, MissionInput};
 use super::shard::Shard;
 use super::sources::VehicleSource;
 use super::{io_err, StudyError};
@@ -26,6 +26,10 @@ pub struct ManifestInput {
     pub sha256: Option<String>,
     /// Seed from its metadata.
     pub seed: Option<String>,
+    /// Family of the mission ([`family_from`]), so that a failed mission is
+    /// counted in its family; absent in manifests of older versions.
+    #[serde(default)]
+    pub family: Option<String>,
 }
 
 /// Grid sizes (derived from the settings, for readers of the manifest).
@@ -68,6 +72,11 @@ pub struct Manifest {
     pub seeds: Vec<String>,
     /// Missions in the inputs before sharding.
     pub missions_total: usize,
+    /// FNV-1a 64-bit hash of the ids of all missions before sharding (id
+    /// order, one per line): equal in every shard of one study; absent in
+    /// manifests of older versions.
+    #[serde(default)]
+    pub all_missions_fnv1a64: Option<String>,
 }
 
 /// The parts of a [`Manifest`] that make two studies one: shards with the
@@ -96,19 +105,19 @@ impl PartialEq for Identity<'_> {
 }
 
 impl Manifest {
-    /// The manifest of a run over `selected` (this shard's missions) of
-    /// `total` missions, with parameters `params` from `vehicle`: the inputs
-    /// are hashed and their seeds read here.
+    /// The manifest of the run of `shard` of `all` (the id-sorted missions
+    /// of the study), with parameters `params` from `vehicle`: the shard's
+    /// inputs are hashed and their seeds read here.
     pub fn new(
         archs: &[Arch],
         shard: Shard,
         settings: &Settings,
         params: &VehicleParams,
         vehicle: VehicleSource,
-        selected: &[MissionInput],
-        total: usize,
+        all: &[MissionInput],
     ) -> Self {
-        let inputs: Vec<ManifestInput> = selected.iter().map(ManifestInput::of).collect();
+        let inputs: Vec<ManifestInput> = shard.select(all).iter().map(ManifestInput::of).collect();
+        let ids: String = all.iter().map(|m| format!("{}\n", m.id)).collect();
         let mut seeds: Vec<String> = inputs.iter().filter_map(|i| i.seed.clone()).collect();
         seeds.sort();
         seeds.dedup();
@@ -132,7 +141,8 @@ impl Manifest {
             vehicle,
             inputs,
             seeds,
-            missions_total: total,
+            missions_total: all.len(),
+            all_missions_fnv1a64: Some(fnv1a64_hex(ids.as_bytes())),
         }
     }
 
@@ -182,29 +192,48 @@ impl Manifest {
     }
 }
 
+impl Identity<'_> {
+    /// The first part in which `self` and `other` differ, as the words of an
+    /// error message; None when they are one study.
+    pub fn mismatch(&self, other: &Identity) -> Option<&'static str> {
+        if self.archs != other.archs {
+            Some("architecture list (--arch)")
+        } else if self.settings != other.settings {
+            Some("grid or DP settings")
+        } else if !self.vehicle.same_content(other.vehicle) {
+            Some("vehicle file or maps (--vehicle; their SHA-256 differ)")
+        } else if self.params != other.params {
+            Some("vehicle parameter set (--vehicle)")
+        } else {
+            None
+        }
+    }
+}
+
 impl ManifestInput {
     /// The entry of one input: its hash and the seed of its metadata.
     fn of(m: &MissionInput) -> Self {
         let bytes = std::fs::read(&m.path).ok();
+        let text = bytes.as_deref().map(String::from_utf8_lossy);
+        let meta = |key: &str| text.as_deref().and_then(|t| header_metadata(t, key));
         ManifestInput {
             mission_id: m.id.clone(),
             path: m.path.display().to_string(),
             fnv1a64: bytes.as_deref().map(fnv1a64_hex),
             sha256: bytes.as_deref().map(sha256_hex),
-            seed: bytes
-                .as_deref()
-                .and_then(|b| metadata_seed(&String::from_utf8_lossy(b))),
+            seed: meta("seed"),
+            family: Some(family_from(meta, &m.path)),
         }
     }
 }
 
-/// The value of the `# seed:` comment line in the header of a cycle file.
-fn metadata_seed(text: &str) -> Option<String> {
+/// The value of the `# key:` comment line in the header of a cycle file.
+fn header_metadata(text: &str, key: &str) -> Option<String> {
     text.lines()
         .take_while(|l| l.trim_start().starts_with('#') || l.trim().is_empty())
         .filter_map(|l| l.trim_start().strip_prefix('#'))
         .filter_map(|l| l.split_once(':'))
-        .find(|(k, _)| k.trim() == "seed")
+        .find(|(k, _)| k.trim() == key)
         .map(|(_, v)| v.trim().to_string())
 }
 
@@ -213,12 +242,57 @@ mod tests {
     use super::*;
 
     #[test]
-    fn metadata_seed_reads_header_comments_only() {
+    fn header_metadata_reads_header_comments_only() {
+        let text = "# network: x\n# seed: 7\ntime_s,speed_mps\n";
+        assert_eq!(header_metadata(text, "seed"), Some("7".into()));
+        assert_eq!(header_metadata(text, "network"), Some("x".into()));
         assert_eq!(
-            metadata_seed("# network: x\n# seed: 7\ntime_s,speed_mps\n"),
-            Some("7".into())
+            header_metadata("time_s,speed_mps\n# seed: 7\n", "seed"),
+            None
         );
-        assert_eq!(metadata_seed("time_s,speed_mps\n# seed: 7\n"), None);
+    }
+
+    #[test]
+    fn every_shard_records_the_family_and_the_whole_mission_list() {
+        let dir = tempfile::tempdir().unwrap();
+        let all: Vec<MissionInput> = ["a", "b", "c"]
+            .iter()
+            .map(|id| {
+                let path = dir.path().join(format!("{id}.csv"));
+                std::fs::write(&path, "# network: net1\ntime_s,speed_mps\n0,0\n").unwrap();
+                MissionInput {
+                    id: id.to_string(),
+                    path,
+                }
+            })
+            .collect();
+        let (p, s) = (VehicleParams::default(), Settings::standard());
+        let shard = |i| {
+            let v = VehicleSource::BuiltInDefaults;
+            Manifest::new(&[Arch::Mixed], Shard::new(i, 2).unwrap(), &s, &p, v, &all)
+        };
+        let (m1, m2) = (shard(1), shard(2));
+        assert_eq!(
+            (m1.inputs.len(), m2.inputs.len(), m1.missions_total),
+            (2, 1, 3)
+        );
+        assert_eq!(m1.inputs[0].family.as_deref(), Some("net1"));
+        assert!(m1.all_missions_fnv1a64.is_some());
+        assert_eq!(m1.all_missions_fnv1a64, m2.all_missions_fnv1a64);
+        let v = VehicleSource::BuiltInDefaults;
+        let other = Manifest::new(&[Arch::Mixed], Shard::ALL, &s, &p, v, &all[..2]);
+        assert_ne!(other.all_missions_fnv1a64, m1.all_missions_fnv1a64);
+        assert_eq!(m1.identity().mismatch(&m2.identity()), None);
+        assert_eq!(
+            m1.identity().mismatch(
+                &Manifest {
+                    archs: vec![Arch::Series],
+                    ..m2
+                }
+                .identity()
+            ),
+            Some("architecture list (--arch)")
+        );
     }
 
     #[test]
@@ -226,15 +300,7 @@ mod tests {
         let params = VehicleParams::default();
         let settings = Settings::standard();
         let source = VehicleSource::BuiltInDefaults;
-        let m = Manifest::new(
-            &[Arch::Mixed],
-            Shard::ALL,
-            &settings,
-            &params,
-            source,
-            &[],
-            0,
-        );
+        let m = Manifest::new(&[Arch::Mixed], Shard::ALL, &settings, &params, source, &[]);
         assert_eq!(m.resume_mismatch(&m), None);
         let mut other = m.clone();
         other.shard = Shard::new(1, 2).unwrap();
@@ -258,7 +324,6 @@ mod tests {
             &VehicleParams::default(),
             VehicleSource::BuiltInDefaults,
             &[],
-            0,
         );
         let mut json: serde_json::Value = serde_json::from_str(&m.to_json()).unwrap();
         json.as_object_mut().unwrap().remove("vehicle");

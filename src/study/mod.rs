@@ -32,16 +32,20 @@
 //! The modules: [`inputs`] (which missions), [`shard`] (which share of
 //! them), [`rows`] (the row files), [`manifest`] (what reproduces a run),
 //! [`sources`] (the hashed vehicle files), [`dir`] (the folder layout, for
-//! every command that reads a study), [`lock`] (one writer per folder) and
-//! [`run`] (the loop). File utilities are in [`crate::fsutil`].
+//! every command that reads a study), [`lock`] (one writer per folder),
+//! [`run`] (the loop), and for the tables [`results`] (what a folder holds,
+//! whether its study is finished) and [`shardset`] (whether the folders make
+//! whole studies). File utilities are in [`crate::fsutil`].
 
 pub mod dir;
 pub mod inputs;
 pub mod lock;
 pub mod manifest;
+pub mod results;
 pub mod rows;
 pub mod run;
 pub mod shard;
+pub mod shardset;
 pub mod sources;
 
 pub use crate::cycle::INDEX_FILE;
@@ -50,14 +54,16 @@ pub use dir::{front_file_name, StudyDir};
 pub use inputs::{collect_inputs, read_index, MissionInput};
 pub use lock::{LockHolder, StudyLock, LOCK_FILE};
 pub use manifest::{GridSizes, Identity, Manifest, ManifestInput};
+pub use results::{read_result_set, MissingRow, NoRow, ResultSet};
 pub use rows::{
-    failures_to_csv, read_rows, row_header, rows_from_csv, rows_to_csv, Failure, RowFeatures,
-    RowKey, StudyRow,
+    failures_to_csv, read_rows, row_header, rows_from_csv, rows_to_csv, table_rows_from_csv,
+    table_rows_to_csv, Absent, Failure, KpiColumn, RowFeatures, RowKey, StudyRow, TableRow,
 };
 pub use run::{
     evaluate_input, family_of, run_study, MissionOutput, Progress, StudyConfig, StudySummary,
 };
 pub use shard::Shard;
+pub use shardset::{load_results, Completeness, Gap, Loaded};
 pub use sources::{HashedFile, VehicleSource};
 
 use std::path::Path;
@@ -152,6 +158,30 @@ pub enum StudyError {
         path: String,
         /// What is wrong.
         reason: String,
+    },
+    /// A path given for study results is not a study folder.
+    #[error("{path}: {reason}")]
+    NotAStudy {
+        /// The path.
+        path: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// Two study folders cannot be merged.
+    #[error("{first} and {second} were run with a different {what}; they cannot be merged into one table")]
+    Inconsistent {
+        /// The first folder.
+        first: String,
+        /// The second folder.
+        second: String,
+        /// The differing part.
+        what: String,
+    },
+    /// The given results are not whole, finished studies.
+    #[error("the results are incomplete:\n{gaps}\ngive every shard of each study and let every study finish (or resume it), or pass --allow-partial to make the table of what is there")]
+    Incomplete {
+        /// One line per gap.
+        gaps: String,
     },
     /// The thread pool could not be built.
     #[error("cannot build a pool of {threads} threads: {reason}")]

@@ -3,7 +3,7 @@
 //! `missions.csv` and `failures.csv` in mission-id order.
 
 use super::dir::StudyDir;
-use super::inputs::MissionInput;
+use super::inputs::{family_from, MissionInput};
 use super::lock::StudyLock;
 use super::manifest::Manifest;
 use super::rows::{
@@ -93,19 +93,9 @@ pub struct MissionOutput {
 }
 
 /// The family of a mission: metadata `network`, else `family`, else the
-/// name of the folder holding the cycle file.
+/// name of the folder holding the cycle file ([`family_from`]).
 pub fn family_of(cycle: &Cycle, path: &Path) -> String {
-    cycle
-        .metadata_value("network")
-        .or_else(|| cycle.metadata_value("family"))
-        .map(str::to_string)
-        .or_else(|| {
-            path.canonicalize()
-                .ok()
-                .and_then(|p| p.parent().and_then(|d| d.file_name()).map(|n| n.to_owned()))
-                .and_then(|n| n.to_str().map(str::to_string))
-        })
-        .unwrap_or_default()
+    family_from(|k| cycle.metadata_value(k).map(str::to_string), path)
 }
 
 /// Evaluates one mission: reads the cycle, builds the mission, runs the
@@ -235,8 +225,7 @@ pub fn run_study(
         &cfg.settings,
         &cfg.params,
         vehicle,
-        &selected,
-        inputs.len(),
+        inputs,
     );
     if cfg.resume {
         check_resumable(&dir, &manifest)?;
