@@ -3,92 +3,10 @@
 
 mod common;
 
-use common::{h2hev, COARSE_GRID, FEW_POINTS};
-use h2hev::cycle::Cycle;
+use common::{h2hev, mission_set, read, study, COARSE_GRID, FEW_POINTS};
 use predicates::str::contains;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
-
-/// A trapezoid-speed mission: for each peak, accelerate, hold, brake, stand.
-fn write_cycle(dir: &Path, name: &str, peaks: &[f64], hold: usize, slope: f64, network: &str) {
-    let (mut t, mut v, mut z) = (0.0, 0.0f64, 100.0);
-    let (mut ts, mut vs, mut zs) = (vec![0.0], vec![0.0], vec![z]);
-    let mut push = |t: f64, v: f64, z: f64| {
-        ts.push(t);
-        vs.push(v);
-        zs.push(z);
-    };
-    for &peak in peaks {
-        while v < peak {
-            v = (v + 1.2).min(peak);
-            t += 1.0;
-            z += slope * v;
-            push(t, v, z);
-        }
-        for _ in 0..hold {
-            t += 1.0;
-            z += slope * v;
-            push(t, v, z);
-        }
-        while v > 0.0 {
-            v = (v - 1.5).max(0.0);
-            t += 1.0;
-            z += slope * v;
-            push(t, v, z);
-        }
-        for _ in 0..4 {
-            t += 1.0;
-            push(t, 0.0, z);
-        }
-    }
-    let mut c = Cycle::new(name, ts, vs, Some(zs), None).unwrap();
-    if !network.is_empty() {
-        c = c
-            .with_metadata("network", network)
-            .with_metadata("seed", "7");
-    }
-    c.write_csv(&dir.join(format!("{name}.csv"))).unwrap();
-}
-
-/// `n` missions of 60–200 s in `dir`, in two networks.
-fn mission_set(dir: &Path, n: usize) {
-    std::fs::create_dir_all(dir).unwrap();
-    for i in 0..n {
-        let k = i as f64;
-        let peaks: Vec<f64> = (0..1 + i % 3)
-            .map(|j| 7.0 + ((k * 3.7 + j as f64 * 5.3) % 15.0))
-            .collect();
-        let (net, slope) = if i % 2 == 0 {
-            ("flat", 0.0)
-        } else {
-            ("hilly", 0.02)
-        };
-        write_cycle(
-            dir,
-            &format!("m{i:02}"),
-            &peaks,
-            10 + (i * 7) % 25,
-            slope,
-            net,
-        );
-    }
-}
-
-fn study(inputs: &[&Path], out: &Path, extra: &[&str]) -> assert_cmd::assert::Assert {
-    let mut c = h2hev();
-    c.arg("study")
-        .args(inputs)
-        .arg("--out")
-        .arg(out)
-        .args(COARSE_GRID)
-        .args(FEW_POINTS)
-        .args(extra);
-    c.assert()
-}
-
-fn read(p: &Path) -> String {
-    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
-}
 
 #[test]
 fn interrupted_study_resumed_equals_an_uninterrupted_run_byte_for_byte() {
@@ -291,8 +209,8 @@ fn shards_merged_by_table_equal_the_unsharded_study() {
     assert_eq!(sharded, table(&[&all], None));
     assert_eq!(read(&merged_file), read(&all.join("missions.csv")));
     assert!(sharded.starts_with("mission_id,arch,dh2_add_pct,dh2_pct,f_x_pct,s_tri_reachable\n"));
-    // A shard merged with itself is fine; a conflicting row is an error.
-    table(&[&s1, &s1], None);
+    // A shard given twice is fine; a conflicting row is an error.
+    assert_eq!(table(&[&s1, &s2, &s1], None), sharded);
     let bad = tmp.path().join("bad");
     std::fs::create_dir_all(&bad).unwrap();
     let text = read(&s1.join("missions.csv"));
@@ -302,6 +220,7 @@ fn shards_merged_by_table_equal_the_unsharded_study() {
     h2hev()
         .arg("table")
         .arg(&s1)
+        .arg(&s2)
         .arg(&bad)
         .assert()
         .failure()
@@ -401,7 +320,7 @@ fn table_on_known_rows_gives_independently_computed_numbers() {
     };
     let f1 = |x: f64| format!("{:.1}", x * 100.0);
     let expected = format!(
-        "urban,mixed,ΔH2,3,{},{},{},{},{},{},{},100.0",
+        "urban,mixed,ΔH2,3,3,{},{},{},{},{},{},{},100.0,0,0,0,0",
         f1(mean),
         f1(std),
         f1(q(0.05)),
@@ -412,7 +331,7 @@ fn table_on_known_rows_gives_independently_computed_numbers() {
     );
     assert_eq!(
         expected,
-        "urban,mixed,ΔH2,3,38.9,22.8,18.4,27.5,38.9,50.3,59.4,100.0"
+        "urban,mixed,ΔH2,3,3,38.9,22.8,18.4,27.5,38.9,50.3,59.4,100.0,0,0,0,0"
     );
     let st = h2hev()
         .arg("table")
@@ -425,7 +344,7 @@ fn table_on_known_rows_gives_independently_computed_numbers() {
     // Over all four missions, S▲ is reachable in 3 of 4.
     assert!(
         st.lines()
-            .any(|l| l.starts_with("all,mixed,f_x,4,") && l.ends_with(",75.0")),
+            .any(|l| l.starts_with("all,mixed,f_x,4,4,") && l.ends_with(",75.0,0,0,0,0")),
         "{st}"
     );
     let tex = h2hev()

@@ -89,7 +89,10 @@ pub fn run(a: TableArgs) -> Result<ExitCode> {
         print!("{}", stats_table(s).render(format));
     }
     let mut notes = unused_notes(&cov);
-    notes.extend(gaps.iter().map(|g| format!("not in the table: {g}")));
+    if format != Format::Csv {
+        // In CSV the gaps are the warnings above.
+        notes.extend(gaps.iter().map(|g| format!("not in the table: {g}")));
+    }
     print_notes(&notes, format);
     Ok(ExitCode::SUCCESS)
 }

@@ -1,6 +1,8 @@
 //! What the integration tests share: the binary and a coarse grid.
 
 use assert_cmd::Command;
+use h2hev::cycle::Cycle;
+use std::path::Path;
 
 /// The `h2hev` binary of this build.
 pub fn h2hev() -> Command {
@@ -23,3 +25,88 @@ pub const COARSE_GRID: [&str; 8] = [
 /// Few fill points per front, for studies over many missions.
 #[allow(dead_code)] // not every test crate uses it
 pub const FEW_POINTS: [&str; 2] = ["--points", "5"];
+
+/// A trapezoid-speed mission: for each peak, accelerate, hold, brake, stand.
+#[allow(dead_code)] // not every test crate uses it
+pub fn write_cycle(dir: &Path, name: &str, peaks: &[f64], hold: usize, slope: f64, network: &str) {
+    let (mut t, mut v, mut z) = (0.0, 0.0f64, 100.0);
+    let (mut ts, mut vs, mut zs) = (vec![0.0], vec![0.0], vec![z]);
+    let mut push = |t: f64, v: f64, z: f64| {
+        ts.push(t);
+        vs.push(v);
+        zs.push(z);
+    };
+    for &peak in peaks {
+        while v < peak {
+            v = (v + 1.2).min(peak);
+            t += 1.0;
+            z += slope * v;
+            push(t, v, z);
+        }
+        for _ in 0..hold {
+            t += 1.0;
+            z += slope * v;
+            push(t, v, z);
+        }
+        while v > 0.0 {
+            v = (v - 1.5).max(0.0);
+            t += 1.0;
+            z += slope * v;
+            push(t, v, z);
+        }
+        for _ in 0..4 {
+            t += 1.0;
+            push(t, 0.0, z);
+        }
+    }
+    let mut c = Cycle::new(name, ts, vs, Some(zs), None).unwrap();
+    if !network.is_empty() {
+        c = c
+            .with_metadata("network", network)
+            .with_metadata("seed", "7");
+    }
+    c.write_csv(&dir.join(format!("{name}.csv"))).unwrap();
+}
+
+/// `n` missions of 60–200 s in `dir`, in two networks.
+#[allow(dead_code)] // not every test crate uses it
+pub fn mission_set(dir: &Path, n: usize) {
+    std::fs::create_dir_all(dir).unwrap();
+    for i in 0..n {
+        let k = i as f64;
+        let peaks: Vec<f64> = (0..1 + i % 3)
+            .map(|j| 7.0 + ((k * 3.7 + j as f64 * 5.3) % 15.0))
+            .collect();
+        let (net, slope) = if i % 2 == 0 {
+            ("flat", 0.0)
+        } else {
+            ("hilly", 0.02)
+        };
+        write_cycle(
+            dir,
+            &format!("m{i:02}"),
+            &peaks,
+            10 + (i * 7) % 25,
+            slope,
+            net,
+        );
+    }
+}
+
+#[allow(dead_code)] // not every test crate uses it
+pub fn study(inputs: &[&Path], out: &Path, extra: &[&str]) -> assert_cmd::assert::Assert {
+    let mut c = h2hev();
+    c.arg("study")
+        .args(inputs)
+        .arg("--out")
+        .arg(out)
+        .args(COARSE_GRID)
+        .args(FEW_POINTS)
+        .args(extra);
+    c.assert()
+}
+
+#[allow(dead_code)] // not every test crate uses it
+pub fn read(p: &Path) -> String {
+    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
