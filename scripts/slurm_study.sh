@@ -1,44 +1,56 @@
 #!/usr/bin/env bash
-# A study on a Slurm cluster: one job-array task per shard.
+# One task of a Slurm job array: shard $SLURM_ARRAY_TASK_ID of <shards> of a
+# study. Submit it with scripts/slurm_submit.sh, which creates the log folder
+# before sbatch opens the log and passes the shard count; see
+# docs/running-large-studies.md.
 #
-#   1. generate the missions once (on a node with the SUMO environment):
-#        h2hev cycles generate --network monaco --missions 1000 --seed 1 --out missions
-#   2. submit the array (N tasks = N shards; every task gets the same inputs):
-#        sbatch --array=1-16 scripts/slurm_study.sh missions/index.csv
-#   3. merge the shards when all tasks are done:
-#        h2hev table shards/* --format md > table.md
-#        h2hev table shards/* --merged missions.csv --table stats
-#        h2hev plot study shards/* --out plots
+#   sbatch --array=LIST scripts/slurm_study.sh <shards> <inputs>... [-- <h2hev study options>]
 #
-# Shard i/n takes the missions at positions i-1, i-1+n, ... of the id-sorted
-# list, so the shards are disjoint and together cover every mission; a task
-# that is re-queued after a failure or a time-out resumes its shard (--resume)
-# without losing or duplicating a row. The study needs no SUMO at run time.
+# The shard count is an argument, not SLURM_ARRAY_TASK_COUNT, so that a
+# single task re-submitted with --array=3 is still shard 3 of <shards>.
+# Every task must be given the same inputs and options. --threads comes from
+# --cpus-per-task. The task resumes its shard folder (--resume), so a re-run
+# continues where the last run stopped, without losing or duplicating a row.
+# Exit code 1: some missions failed (listed in $SHARDS_DIR/<i>/failures.csv);
+# 2: the task itself failed.
 #
+# Environment: H2HEV_BIN (default target/release/h2hev), SHARDS_DIR (shards).
+#
+# Settings of every task; an option on the sbatch (or slurm_submit.sh)
+# command line wins over these:
 #SBATCH --job-name=h2hev-study
-#SBATCH --array=1-16
 #SBATCH --cpus-per-task=8
 #SBATCH --mem=4G
 #SBATCH --time=02:00:00
-#SBATCH --output=logs/h2hev-study-%A_%a.out
+#SBATCH --open-mode=append
 #SBATCH --requeue
 set -euo pipefail
 
-index="${1:?usage: sbatch --array=1-N scripts/slurm_study.sh <index.csv> [arch]}"
-arch="${2:-all}"
+usage="usage: sbatch --array=LIST scripts/slurm_study.sh <shards> <inputs>... [-- <h2hev study options>]"
+die() { echo "slurm_study.sh: $*" >&2; exit 2; }
+
+(($# >= 2)) || die "$usage"
+shards="$1"
+shift
+inputs=()
+while (($#)) && [[ $1 != -- ]]; do
+    inputs+=("$1")
+    shift
+done
+(($#)) && shift
+opts=("$@")
+((${#inputs[@]})) || die "no inputs; $usage"
+[[ $shards =~ ^[1-9][0-9]*$ ]] || die "the shard count must be a positive integer, not '$shards'"
+id="${SLURM_ARRAY_TASK_ID:-}"
+[[ -n $id ]] || die "not a job-array task; submit with scripts/slurm_submit.sh or sbatch --array=LIST"
+((id >= 1 && id <= shards)) || die "array task $id is not one of the shards 1-$shards"
+
 bin="${H2HEV_BIN:-target/release/h2hev}"
-shards="${SHARDS_DIR:-shards}"
-
-: "${SLURM_ARRAY_TASK_ID:?run this with sbatch --array=1-N}"
-: "${SLURM_ARRAY_TASK_COUNT:?run this with sbatch --array=1-N}"
-id="$SLURM_ARRAY_TASK_ID"
-count="$SLURM_ARRAY_TASK_COUNT"
-mkdir -p "$shards" logs
-
-# --resume also starts a fresh shard (an absent or empty folder), so a
-# re-queued task continues where it stopped. Exit code 1: some missions failed (listed in $shards/$id/failures.csv); the
-# other rows are complete. Exit code 2: the task itself failed.
-"$bin" study "$index" --arch "$arch" \
-    --shard "${id}/${count}" \
+out="${SHARDS_DIR:-shards}"
+[[ -x $bin ]] || die "no executable h2hev at $bin (set H2HEV_BIN)"
+mkdir -p "$out"
+echo "slurm_study.sh: job ${SLURM_ARRAY_JOB_ID:-?}, task $id: shard $id/$shards on $(hostname) at $(date -u +%FT%TZ)"
+exec "$bin" study "${inputs[@]}" "${opts[@]}" \
+    --shard "$id/$shards" \
     --threads "${SLURM_CPUS_PER_TASK:-0}" \
-    --out "$shards/$id" --resume
+    --out "$out/$id" --resume

@@ -252,9 +252,6 @@ impl Table {
     }
 }
 
-/// Merges result sets (e.g. shards): rows sorted by mission id, each
-/// mission's architectures in their order of appearance. The same (mission,
-
 #[cfg(test)]
 mod tests {
     use super::*;
