@@ -186,11 +186,13 @@ wait_gone "$again"
 [[ $(exit_code "${again}_$cancelled") == 0:0 ]] || die "the re-submitted task ended with $(exit_code "${again}_$cancelled")"
 grep -q "$((per_task - n)) missions to evaluate, $n done before" "logs/h2hev-study-${again}_$cancelled.out" ||
     die "the re-submitted task did not resume its shard (see logs/h2hev-study-${again}_$cancelled.out)"
+say "task $cancelled resumed and finished ($((per_task - n)) missions evaluated, $n kept)"
 
 # --- merged shards against one process -------------------------------------
 "$H2HEV_BIN" table shards/* --format csv --merged merged.csv >sharded.csv
 "$H2HEV_BIN" study "${inputs[@]}" "${study_opts[@]}" --out single 2>single.log
 "$H2HEV_BIN" table single --format csv >single.csv
+say "single-process study done"
 cmp merged.csv single/missions.csv || die "merged rows differ from the single-process missions.csv"
 cmp sharded.csv single.csv || die "the table of the shards differs from the single-process table"
 say "merged table of $shards shards = single-process table ($(($(wc -l <merged.csv) - 1)) rows, byte for byte)"

@@ -284,7 +284,7 @@ pub fn stats_table(stats: &[GroupStats]) -> Table {
         }
     }
     Table {
-        caption: "KPI statistics per network/family and architecture in %; n of the rows expected are used (see the notes); ΔH2_add and ΔH2 use S■ where S▲ is unreachable".into(),
+        caption: "KPI statistics per network/family and architecture in %; n of the rows expected (of) have a value; ΔH2_add and ΔH2 use S■ where S▲ is unreachable".into(),
         columns,
         rows,
     }
