@@ -1,6 +1,6 @@
 //! The per-mission KPI table (paper Table 5): mission, arch, ΔH2_add, ΔH2, f_x.
 
-use super::{col, Cell, Table};
+use super::render::{col, Cell, Table};
 use crate::study::TableRow;
 
 /// The per-mission KPI table; a value that is absent or not finite is an
@@ -45,8 +45,8 @@ pub fn kpi_table(rows: &[TableRow]) -> Table {
 
 #[cfg(test)]
 mod tests {
+    use super::super::render::Format;
     use super::super::testutil::{row, trow};
-    use super::super::Format;
     use super::*;
     use crate::study::rows_to_csv;
     use crate::vehicle::Arch;

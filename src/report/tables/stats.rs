@@ -7,7 +7,7 @@
 //! not-yet-run missions; n of a KPI is the rows with a finite value.
 
 use super::merge::Merged;
-use super::{col, Cell, Table};
+use super::render::{col, Cell, Table};
 use crate::study::{KpiColumn, MissingRow, NoRow, TableRow};
 use crate::vehicle::Arch;
 use serde::Serialize;
@@ -292,8 +292,8 @@ pub fn stats_table(stats: &[GroupStats]) -> Table {
 
 #[cfg(test)]
 mod tests {
+    use super::super::render::Format;
     use super::super::testutil::{missing, trow};
-    use super::super::Format;
     use super::*;
 
     #[test]
