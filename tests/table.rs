@@ -269,6 +269,10 @@ fn rows_that_cannot_be_used_are_counted_per_kpi() {
 
     let json = stdout(table(&[&out], &["--format", "json"]).success());
     let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert!(
+        json.trim_start().starts_with("{\n  \"schema_version\": 1,"),
+        "{json}"
+    );
     let fx = v["coverage"]
         .as_array()
         .unwrap()

@@ -1,5 +1,6 @@
 //! `h2hev table`.
 
+use super::print_json;
 use crate::cli::{TableArgs, TableFormat, TableKind};
 use anyhow::{Context, Result};
 use h2hev::report::tables::{
@@ -72,10 +73,7 @@ pub fn run(a: TableArgs) -> Result<ExitCode> {
         TableFormat::Csv => Format::Csv,
         TableFormat::Tex => Format::Tex,
         TableFormat::Json => {
-            print!(
-                "{}",
-                json_report(&m, show_kpis, stats.as_deref(), &cov, &gaps)
-            );
+            print_json(&json_report(&m, show_kpis, stats.as_deref(), &cov, &gaps))?;
             return Ok(ExitCode::SUCCESS);
         }
     };

@@ -1,4 +1,4 @@
-//! The table report as one JSON document: the per-mission KPIs, the
+//! The table report as one JSON object: the per-mission KPIs, the
 //! statistics, the coverage of every (arch, KPI) and what is missing.
 //! Values are fractions (not percent); a value that is absent or not finite
 //! is `null`.
@@ -24,8 +24,9 @@ struct MissionKpis<'a> {
     absent: Vec<KpiColumn>,
 }
 
+/// The table report, serialisable as one JSON object ([`json_report`]).
 #[derive(Serialize)]
-struct Report<'a> {
+pub struct TableReport<'a> {
     #[serde(skip_serializing_if = "Option::is_none")]
     missions: Option<Vec<MissionKpis<'a>>>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -34,16 +35,15 @@ struct Report<'a> {
     missing: &'a [String],
 }
 
-/// The JSON report (pretty, with a final line break): `missions` when
-/// `with_missions`, `stats` when given, always `coverage` and `missing`
-/// (the gaps of partial results, in words).
-pub fn json_report(
-    m: &Merged,
+/// The report: `missions` when `with_missions`, `stats` when given, always
+/// `coverage` and `missing` (the gaps of partial results, in words).
+pub fn json_report<'a>(
+    m: &'a Merged,
     with_missions: bool,
-    stats: Option<&[GroupStats]>,
-    coverage: &[Coverage],
-    missing: &[String],
-) -> String {
+    stats: Option<&'a [GroupStats]>,
+    coverage: &'a [Coverage],
+    missing: &'a [String],
+) -> TableReport<'a> {
     let missions = with_missions.then(|| {
         m.rows
             .iter()
@@ -63,14 +63,12 @@ pub fn json_report(
             })
             .collect()
     });
-    let report = Report {
+    TableReport {
         missions,
         stats,
         coverage,
         missing,
-    };
-    let text = serde_json::to_string_pretty(&report).expect("the report serialises");
-    format!("{text}\n")
+    }
 }
 
 #[cfg(test)]
@@ -91,8 +89,8 @@ mod tests {
         };
         let stats = group_stats(&m);
         let cov = coverage(&m);
-        let text = json_report(&m, true, Some(&stats), &cov, &["shard 2/2".into()]);
-        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let gaps = ["shard 2/2".to_string()];
+        let v = serde_json::to_value(json_report(&m, true, Some(&stats), &cov, &gaps)).unwrap();
         assert_eq!(v["missions"][0]["f_x"], serde_json::Value::Null);
         assert_eq!(v["missions"][0]["absent"], serde_json::json!(["f_x"]));
         assert!((v["missions"][0]["dh2"].as_f64().unwrap() - 0.2).abs() < 1e-12);
@@ -103,7 +101,7 @@ mod tests {
         assert_eq!(fx["counts"]["failed"], 1);
         assert_eq!(v["stats"][0]["kpis"][0]["counts"]["used"], 1);
         assert_eq!(v["missing"][0], "shard 2/2");
-        let bare = json_report(&m, false, None, &cov, &[]);
-        assert!(!bare.contains("\"missions\"") && !bare.contains("\"stats\""));
+        let bare = serde_json::to_value(json_report(&m, false, None, &cov, &[])).unwrap();
+        assert!(bare.get("missions").is_none() && bare.get("stats").is_none());
     }
 }

@@ -26,7 +26,7 @@ pub mod stats;
 #[cfg(test)]
 mod testutil;
 
-pub use json::json_report;
+pub use json::{json_report, TableReport};
 pub use merge::{merge_results, Merged, TableError};
 pub use missions::kpi_table;
 pub use notes::{coverage, unused_notes, Coverage};
