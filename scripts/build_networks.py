@@ -11,7 +11,7 @@ Every network is built in three steps:
   1. netconvert reads the source (OSM + GeoTIFF, or a SUMO net) and writes
      plain XML (nodes, edges, connections, traffic lights, types);
   2. Python sets z on every node and every edge shape point (Monaco, Andorra:
-     DEM artefact repair; Berlin: synthetic terrain);
+     DEM artefact repair; Berlin: flat reference, every height 0 m);
   3. netconvert rebuilds the network from the edited plain XML.
 The output is made byte-reproducible by replacing netconvert's header comment
 (date, absolute paths) with a fixed one and gzipping with a zero timestamp.
@@ -45,9 +45,11 @@ NETWORKS_DIR = REPO_ROOT / "sumo-networks"
 # across 30-40 degree slopes, where the 90 m DEM cells differ by tens of metres.
 MONACO_SMOOTH_SIGMA_M = 40.0
 ANDORRA_SMOOTH_SIGMA_M = 80.0
+BAYREUTH_SMOOTH_SIGMA_M = 40.0
 # Grade limit applied after smoothing (fraction); DEM cliffs exceed real road grades.
 MONACO_MAX_GRADE = 0.14
 ANDORRA_MAX_GRADE = 0.14
+BAYREUTH_MAX_GRADE = 0.14
 # Maximum spacing of edge shape points after densification (metres).
 MAX_POINT_SPACING_M = 20.0
 # Edge params (imported from OSM tags) that mark a structure whose DEM height is wrong.
@@ -356,25 +358,16 @@ def repair_dem(net: PlainNet, sigma_m: float, max_grade: float) -> None:
     apply_graph_z(net, edge_pts, g)
 
 
-# --------------------------------------------------------------------------- Berlin terrain
+# --------------------------------------------------------------------------- Berlin: flat
 
-# Synthetic terrain for Berlin: base + two Gaussian hills + one long sinusoid.
-BERLIN_BASE_M = 12.0
-BERLIN_HILLS = (  # (x_m, y_m, sigma_m, height_m) in network coordinates
-    (1000.0, 1200.0, 350.0, 18.0),
-    (2000.0, 500.0, 450.0, 12.0),
-)
-BERLIN_WAVE = (5.0, 1600.0, 1200.0)  # amplitude_m, wavelength_x_m, wavelength_y_m
+# Berlin is the flat reference network: every height is this value (m). Its
+# real relief (about 30-60 m) is not modelled; the elevated city is Bayreuth.
+FLAT_REFERENCE_Z_M = 0.0
 
 
-def berlin_terrain(x: float, y: float) -> float:
-    """Synthetic height (m) at network position (x, y): smooth, about 8-28 m over the network."""
-    z = BERLIN_BASE_M
-    for hx, hy, s, h in BERLIN_HILLS:
-        z += h * math.exp(-((x - hx) ** 2 + (y - hy) ** 2) / (2.0 * s * s))
-    a, lx, ly = BERLIN_WAVE
-    z += a * math.sin(2.0 * math.pi * x / lx) * math.cos(2.0 * math.pi * y / ly)
-    return z
+def flat(x: float, y: float) -> float:
+    """Height (m) of the flat reference at network position (x, y): constant."""
+    return FLAT_REFERENCE_Z_M
 
 
 def apply_terrain(net: PlainNet, terrain) -> None:
@@ -452,13 +445,18 @@ def recipes() -> dict[str, Recipe]:
         "berlin": Recipe(
             "berlin",
             lambda work: ["--sumo-net-file", str(ber / "osm.net.xml.gz"), *COMMON_CAR_ARGS],
-            lambda net: apply_terrain(net, berlin_terrain),
-            "OSM south-east Berlin from SUMO's examples, synthetic terrain"),
+            lambda net: apply_terrain(net, flat),
+            "OSM south-east Berlin from SUMO's examples, flat reference (every height 0 m)"),
         "andorra": Recipe(
             "andorra", andorra_stage1_args,
             lambda net: repair_dem(net, ANDORRA_SMOOTH_SIGMA_M, ANDORRA_MAX_GRADE),
             "OSM Andorra (2013) with void-filled SRTM3 heights, tunnels/bridges "
             "interpolated, smoothed"),
+        "bayreuth": Recipe(
+            "bayreuth", bayreuth_stage1_args,
+            lambda net: repair_dem(net, BAYREUTH_SMOOTH_SIGMA_M, BAYREUTH_MAX_GRADE),
+            "OSM north Bayreuth (2014) with void-filled SRTM3 heights (two tiles), "
+            "tunnels/bridges interpolated, smoothed"),
     }
 
 
@@ -473,6 +471,26 @@ def andorra_stage1_args(work: Path) -> list[str]:
     void_filled_geotiff(src / "N42E001.hgt.zip", tif)
     osm_types = sumo_home() / "data" / "typemap" / "osmNetconvert.typ.xml"
     return ["--osm-files", str(src / "andorra.osm.gz"), "--heightmap.geotiff", str(tif),
+            "--type-files", str(osm_types), *COMMON_CAR_ARGS, *DEM_OSM_ARGS]
+
+
+def bayreuth_stage1_args(work: Path) -> list[str]:
+    """Fill the voids of both SRTM tiles into `work`; return Bayreuth's netconvert arguments.
+
+    The extract straddles 50 N, so netconvert samples two GeoTIFFs (each point
+    from the tile that contains it). SUMO's default type map only, as for
+    Andorra: the extract holds the A9 motorway and country roads besides the
+    town; OSM maxspeed tags override it.
+    """
+    src = NETWORKS_DIR / "bayreuth" / "source"
+    tifs = []
+    for tile in ("N49E011", "N50E011"):
+        tif = work / f"{tile}_voidfilled.tif"
+        void_filled_geotiff(src / f"{tile}.hgt.zip", tif)
+        tifs.append(str(tif))
+    osm_types = sumo_home() / "data" / "typemap" / "osmNetconvert.typ.xml"
+    return ["--osm-files", str(src / "north-bayreuth.osm.gz"),
+            "--heightmap.geotiff", ",".join(tifs),
             "--type-files", str(osm_types), *COMMON_CAR_ARGS, *DEM_OSM_ARGS]
 
 

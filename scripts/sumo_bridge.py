@@ -13,6 +13,7 @@ CLI:
 
     .venv/bin/python scripts/sumo_bridge.py --network monaco --missions 50 --seed 1 --out DIR
         [--from LON,LAT[,RADIUS_M]] [--via 'LON,LAT[,R];LON,LAT[,R]...'] [--to LON,LAT[,R]]
+        [--car-following krauss|eidm] [--sigma S] [--tau S] [--accel A] [--decel D]
 
 writes DIR/<mission_id>.csv (one cycle per mission) and DIR/index.csv.
 See sumo-networks/README.md for the demand model, the formats and the rules
@@ -33,9 +34,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from sumo_driver import CAR_FOLLOWING_MODELS, Driver, driver_of  # noqa: E402
+from sumo_output import (  # noqa: E402,F401  (re-exported: the bridge's file helpers)
+    CSV_HEADER, INDEX_HEADER, SUMO_VERSION, count_stops, cycle_text, elevation_gain, index_row,
+    mission_id, write_cycle, write_outputs)
 from sumo_places import PlacePlan, PlaceRouter, place_index, place_plan  # noqa: E402
-
-SUMO_VERSION = "1.28.0"
 
 # Missions: target travel time drawn uniformly from this range (s) ...
 MISSION_TARGET_S = (600.0, 2400.0)
@@ -59,15 +62,16 @@ AUTO_TAIL_FREE_FLOW_FACTOR = 3.0
 MAX_DURATION_S = 6.0 * 3600.0
 # Edges shorter than this are not used as origin or destination (m).
 MIN_END_EDGE_M = 30.0
-# Speed below which a vehicle counts as standing (m/s).
-STANDSTILL_MPS = 0.1
 # Highest |acceleration| of a kept mission, m/s²: the cycle reader's limit
 # (MAX_ACCEL_MPS2 in src/cycle/validate.rs). SUMO's emergency braking (to
 # avoid a collision) exceeds it; such missions are dropped.
 MAX_ACCEL_MPS2 = 6.0
 
-CSV_HEADER = "time_s,speed_mps,altitude_m,distance_m"
-INDEX_HEADER = "mission_id,network,seed,duration_s,distance_m,elevation_gain_m,stops"
+# Networks whose heights are not the real terrain, and what they are instead: the
+# note is written into every cycle file of such a network (`# terrain: ...`).
+TERRAIN_NOTES = {
+    "berlin": "flat reference (every height 0 m), not Berlin's real relief",
+}
 
 
 # --------------------------------------------------------------------------- inputs
@@ -396,11 +400,36 @@ def peak_acceleration(trace: Trace) -> float:
                 zip(speeds, speeds[1:], trace.time_s, trace.time_s[1:])), default=0.0)
 
 
-def sumo_args(net_file: Path, seed: int, log_path: str) -> list[str]:
-    """Command line for the in-process SUMO."""
-    return ["sumo", "-n", str(net_file), "--step-length", "1", "--seed", str(seed),
+def sumo_args(net_file: Path, seed: int, log_path: str, vtype_file: str | None = None) -> list[str]:
+    """Command line for the in-process SUMO (with the driver's vType file, if any)."""
+    extra = ["--additional-files", vtype_file] if vtype_file else []
+    return ["sumo", "-n", str(net_file), *extra, "--step-length", "1", "--seed", str(seed),
             "--no-step-log", "--duration-log.disable", "--no-warnings",
             "--log", log_path, "--collision.action", "warn", "--threads", "1"]
+
+
+def extra_metadata(name: str, driver: Driver) -> list[tuple[str, str]]:
+    """The `# key: value` lines a network's cycle files carry after `# route`."""
+    out = []
+    if name in TERRAIN_NOTES:
+        out.append(("terrain", TERRAIN_NOTES[name]))
+    if not driver.is_default():
+        out.append(("driver", driver.describe()))
+    return out
+
+
+def start_sumo(sumo, net_file: Path, seed: int, log_path: str, driver: Driver) -> None:
+    """Start SUMO; a driver other than the default goes in through a temporary vType file."""
+    if driver.is_default():
+        sumo.start(sumo_args(net_file, seed, log_path))
+        return
+    fd, vtype_file = tempfile.mkstemp(prefix="sumo_bridge-vtype-", suffix=".add.xml")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(driver.vtype_xml())
+        sumo.start(sumo_args(net_file, seed, log_path, vtype_file))
+    finally:
+        os.unlink(vtype_file)
 
 
 def mission_dict(vid: str, trip: Trip, trace: Trace) -> dict:
@@ -429,25 +458,30 @@ def import_libsumo():
 def generate(network: str, seed: int, missions: int, demand: float = 1.0,
              duration_s: float = 0.0, log_path: str | None = None,
              repo_root: str | None = None, origin=None, via=None,
-             destination=None) -> dict:
+             destination=None, car_following=None, sigma=None, tau=None,
+             accel=None, decel=None) -> dict:
     """Simulate `network` and return up to `missions` completed long trips at 1 Hz.
 
     `origin`, `via` and `destination` (optional) make every mission start,
     pass and end at given places: `LON,LAT[,RADIUS_M]` strings (via:
     `;`-separated) or (lon, lat[, radius_m]) tuples (via: a list of them).
     See the module doc and sumo-networks/README.md for the demand model and the
-    returned structure. Raises ValueError for unknown networks, impossible
-    requests and places that are malformed or outside the network.
+    returned structure. `car_following` ("krauss" or "eidm") and the vType
+    parameters `sigma`, `tau`, `accel`, `decel` set the driver of every
+    vehicle; all None (default) keeps SUMO's default vehicle type. Raises
+    ValueError for unknown networks, impossible requests, driver values out of
+    range and places that are malformed or outside the network.
     """
     root = Path(repo_root) if repo_root else default_repo_root()
     name, net_file = resolve_network(network, root)
     validate_request(seed, missions, demand, duration_s)
+    driver = driver_of(car_following, sigma, tau, accel, decel)
     plan = place_plan(origin, via, destination)
     sumo = import_libsumo()
     if log_path is None:
         log_path = os.path.join(tempfile.gettempdir(), f"sumo_bridge-{os.getpid()}.log")
     rng = random.Random(seed)
-    sumo.start(sumo_args(net_file, seed, log_path))
+    start_sumo(sumo, net_file, seed, log_path, driver)
     try:
         net = road_net(sumo)
         if not net.end_edges:
@@ -476,71 +510,8 @@ def generate(network: str, seed: int, missions: int, demand: float = 1.0,
     return {"network": name, "seed": seed, "dropped_teleported": len(state.teleported),
             "dropped_unfinished": len(trips) - len(state.finished) - len(state.teleported),
             "dropped_hard_braking": len(harsh),
-            "simulated_s": simulated,
+            "simulated_s": simulated, "metadata": extra_metadata(name, driver),
             "missions": [mission_dict(v, state.trips[v], state.traces[v]) for v in done[:missions]]}
-
-
-# --------------------------------------------------------------------------- CSV output
-
-def mission_id(network: str, seed: int, vehicle_id: str) -> str:
-    """Deterministic mission id: <network>-s<seed>-<vehicle id, sanitised>."""
-    return f"{network}-s{seed}-{re.sub(r'[^A-Za-z0-9_.-]', '_', vehicle_id)}"
-
-
-def cycle_text(network: str, seed: int, mission: dict) -> str:
-    """The cycle CSV of one mission (comment header, column header, 1 Hz rows)."""
-    lines = [f"# source: sumo {SUMO_VERSION} libsumo", f"# network: {network}", f"# seed: {seed}",
-             f"# vehicle: {mission['vehicle_id']}", f"# route: {mission['route']}", CSV_HEADER]
-    t0 = mission["time_s"][0]
-    for t, v, z, d in zip(mission["time_s"], mission["speed_mps"], mission["altitude_m"],
-                          mission["distance_m"]):
-        lines.append(f"{t - t0:.0f},{v:.4f},{z:.3f},{d:.3f}")
-    return "\n".join(lines) + "\n"
-
-
-def write_cycle(out_dir: Path, network: str, seed: int, mission: dict) -> Path:
-    """Write <out_dir>/<mission_id>.csv; return its path."""
-    path = Path(out_dir) / f"{mission_id(network, seed, mission['vehicle_id'])}.csv"
-    with open(path, "w", encoding="utf-8", newline="") as fh:
-        fh.write(cycle_text(network, seed, mission))
-    return path
-
-
-def count_stops(speed_mps) -> int:
-    """Transitions from moving (>= 0.1 m/s) to standing (< 0.1 m/s)."""
-    stops, moving = 0, False
-    for v in speed_mps:
-        if v >= STANDSTILL_MPS:
-            moving = True
-        elif moving:
-            stops += 1
-            moving = False
-    return stops
-
-
-def elevation_gain(altitude_m) -> float:
-    """Sum of the positive altitude increments (m)."""
-    return sum(max(0.0, b - a) for a, b in zip(altitude_m, altitude_m[1:]))
-
-
-def index_row(network: str, seed: int, mission: dict) -> str:
-    """One index.csv row for a mission."""
-    duration = mission["time_s"][-1] - mission["time_s"][0]
-    return (f"{mission_id(network, seed, mission['vehicle_id'])},{network},{seed},"
-            f"{duration:.0f},{mission['distance_m'][-1]:.3f},"
-            f"{elevation_gain(mission['altitude_m']):.3f},{count_stops(mission['speed_mps'])}")
-
-
-def write_outputs(out_dir: Path, result: dict) -> list[Path]:
-    """Write every mission's cycle CSV and index.csv (rows sorted by mission id)."""
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    net, seed = result["network"], result["seed"]
-    paths = [write_cycle(out_dir, net, seed, m) for m in result["missions"]]
-    rows = sorted(index_row(net, seed, m) for m in result["missions"])
-    with open(out_dir / "index.csv", "w", encoding="utf-8", newline="") as fh:
-        fh.write("\n".join([INDEX_HEADER, *rows]) + "\n")
-    return paths
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -560,11 +531,18 @@ def main(argv: list[str] | None = None) -> int:
                     help="missions pass the edges nearest to these places, in order")
     ap.add_argument("--to", dest="destination", metavar="LON,LAT[,RADIUS_M]", default=None,
                     help="missions end on the car edge nearest to this place")
+    ap.add_argument("--car-following", choices=sorted(CAR_FOLLOWING_MODELS), default=None,
+                    help="car-following model of every vehicle (default: SUMO's default type, Krauss)")
+    for name, help_text in (("sigma", "driver imperfection (Krauss), [0, 1]"),
+                            ("tau", "desired time headway, s"), ("accel", "maximum acceleration, m/s2"),
+                            ("decel", "comfortable deceleration, m/s2")):
+        ap.add_argument(f"--{name}", type=float, default=None, help=help_text)
     args = ap.parse_args(argv)
     try:
         result = generate(args.network, args.seed, args.missions, args.demand, args.duration,
                           log_path=args.log, origin=args.origin, via=args.via,
-                          destination=args.destination)
+                          destination=args.destination, car_following=args.car_following,
+                          sigma=args.sigma, tau=args.tau, accel=args.accel, decel=args.decel)
     except ValueError as exc:
         print(f"sumo_bridge: error: {exc}", file=sys.stderr)
         return 2

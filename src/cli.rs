@@ -57,6 +57,39 @@ pub enum CyclesCommand {
     /// Generate missions by simulating a SUMO network (needs the `sumo` feature
     /// and the Python environment of scripts/setup.sh).
     Generate(GenerateArgs),
+    /// Realism statistics of cycle sets (RPA, v·a+ 95th percentile per RDE
+    /// speed class, stops, idling, hard braking, SAFD) and the SAFD distance
+    /// of each set to a reference set.
+    Compare(CompareArgs),
+}
+
+/// `h2hev cycles compare`
+#[derive(Args, Debug)]
+pub struct CompareArgs {
+    /// Sets: folders with an index.csv (generated missions), index.csv files,
+    /// or single cycle files.
+    #[arg(required = true, value_name = "SET")]
+    pub sets: Vec<PathBuf>,
+    /// The set the SAFD distances are measured to (one of the SETs; default
+    /// the first).
+    #[arg(long, value_name = "SET")]
+    pub reference: Option<PathBuf>,
+    /// Write the statistics as CSV to this file.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Write the SAFDs (long form, one row per non-empty cell) as CSV to this file.
+    #[arg(long)]
+    pub safd_out: Option<PathBuf>,
+}
+
+/// SUMO car-following model of `cycles generate --car-following`.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(not(feature = "sumo"), allow(dead_code))]
+pub enum CarFollowingArg {
+    /// Krauss (SUMO's default).
+    Krauss,
+    /// Extended Intelligent Driver Model.
+    Eidm,
 }
 
 /// `h2hev cycles generate`
@@ -103,6 +136,22 @@ pub struct GenerateArgs {
     /// Default: a random car edge.
     #[arg(long, value_name = "LON,LAT[,RADIUS_M]")]
     pub to: Option<String>,
+    /// Car-following model of every vehicle (default: SUMO's default vehicle
+    /// type, Krauss, unchanged).
+    #[arg(long, value_enum)]
+    pub car_following: Option<CarFollowingArg>,
+    /// Driver imperfection sigma, in [0, 1] (SUMO default 0.5).
+    #[arg(long)]
+    pub sigma: Option<f64>,
+    /// Desired time headway tau in s, in (0, 10] (SUMO default 1).
+    #[arg(long)]
+    pub tau: Option<f64>,
+    /// Maximum acceleration in m/s², in (0, 10] (SUMO default 2.6).
+    #[arg(long)]
+    pub accel: Option<f64>,
+    /// Comfortable deceleration in m/s², in (0, 9] (SUMO default 4.5).
+    #[arg(long)]
+    pub decel: Option<f64>,
 }
 
 /// Options shared by commands that evaluate vehicles.

@@ -20,9 +20,10 @@
 //!    `PROJ_LIB` and `PROJ_DATA` to its `data/proj`, then libsumo is imported.
 //! 4. `<root>/scripts/sumo_bridge.py` is loaded from its path and
 //!    `generate(network, seed, missions, demand, duration_s, log_path, repo_root,
-//!    origin=, via=, destination=)` is called (places as `(lon, lat, radius_m)`
-//!    tuples, see [`Place`]); the returned float arrays are copied through the
-//!    buffer protocol.
+//!    origin=, via=, destination=, car_following=, sigma=, tau=, accel=, decel=)`
+//!    is called (places as `(lon, lat, radius_m)` tuples, see [`Place`]; the
+//!    driver as in [`Driver`], `None` for what it leaves at SUMO's default); the
+//!    returned float arrays are copied through the buffer protocol.
 //!
 //! Errors from the bridge (a `ValueError` for an unknown network or an
 //! impossible request) keep the Python message.
@@ -34,9 +35,11 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTraceback};
 
 mod convert;
+mod driver;
 mod places;
 
 pub use crate::cycle::generated::{Generated, GeneratedMission};
+pub use driver::{CarFollowing, Driver, DriverError};
 pub use places::{parse_places, Place, PlaceError, MAX_RADIUS_M};
 
 /// Environment variable naming the repository root (holds `scripts/sumo_bridge.py`).
@@ -136,6 +139,8 @@ pub struct Request {
     pub via: Vec<Place>,
     /// Missions end at this place (`None`: a random car edge).
     pub destination: Option<Place>,
+    /// Car-following model and vType parameters of every vehicle.
+    pub driver: Driver,
 }
 
 impl Request {
@@ -151,6 +156,7 @@ impl Request {
             origin: None,
             via: Vec::new(),
             destination: None,
+            driver: Driver::default(),
         }
     }
 }
@@ -455,7 +461,7 @@ fn run_bridge(
         .map_err(wrap)?;
     let log = log_path.to_string_lossy().into_owned();
     let root = repo_root.to_string_lossy().into_owned();
-    let result = place_kwargs(py, r)
+    let result = kwargs(py, r)
         .and_then(|kwargs| {
             bridge.getattr("generate")?.call(
                 (
@@ -474,13 +480,24 @@ fn run_bridge(
     convert::convert(py, &result, sumo_version)
 }
 
-/// `origin`, `via`, `destination` keyword arguments: `(lon, lat, radius_m)` tuples.
-fn place_kwargs<'py>(py: Python<'py>, r: &Request) -> PyResult<Bound<'py, PyDict>> {
+/// Keyword arguments: `origin`, `via`, `destination` as `(lon, lat, radius_m)`
+/// tuples; `car_following`, `sigma`, `tau`, `accel`, `decel` (`None` = default).
+fn kwargs<'py>(py: Python<'py>, r: &Request) -> PyResult<Bound<'py, PyDict>> {
     let tuple = |p: &Place| (p.lon, p.lat, p.radius_m);
     let kwargs = PyDict::new(py);
     kwargs.set_item("origin", r.origin.as_ref().map(tuple))?;
     kwargs.set_item("via", r.via.iter().map(tuple).collect::<Vec<_>>())?;
     kwargs.set_item("destination", r.destination.as_ref().map(tuple))?;
+    let d = &r.driver;
+    kwargs.set_item("car_following", d.model.map(|m| m.as_str()))?;
+    for (key, value) in [
+        ("sigma", d.sigma),
+        ("tau", d.tau),
+        ("accel", d.accel),
+        ("decel", d.decel),
+    ] {
+        kwargs.set_item(key, value)?;
+    }
     Ok(kwargs)
 }
 

@@ -1,8 +1,9 @@
 //! `h2hev cycles`.
 
-use crate::cli::{CyclesCommand, GenerateArgs};
-use anyhow::Result;
+use crate::cli::{CompareArgs, CyclesCommand, GenerateArgs};
+use anyhow::{Context, Result};
 use h2hev::cycle::standard::write_standard_cycles;
+use h2hev::mission::realism::Comparison;
 use std::process::ExitCode;
 
 pub fn run(c: CyclesCommand) -> Result<ExitCode> {
@@ -14,7 +15,24 @@ pub fn run(c: CyclesCommand) -> Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         CyclesCommand::Generate(a) => generate(a),
+        CyclesCommand::Compare(a) => compare(a),
     }
+}
+
+/// Prints the realism statistics of the sets; writes the CSV files asked for.
+fn compare(a: CompareArgs) -> Result<ExitCode> {
+    let comparison = Comparison::of_paths(&a.sets, a.reference.as_ref())?;
+    print!("{}", comparison.table());
+    for (path, text) in [
+        (&a.out, comparison.csv()),
+        (&a.safd_out, comparison.safd_csv()),
+    ] {
+        if let Some(path) = path {
+            std::fs::write(path, text).with_context(|| format!("writing {}", path.display()))?;
+            println!("wrote {}", path.display());
+        }
+    }
+    Ok(ExitCode::SUCCESS)
 }
 
 #[cfg(not(feature = "sumo"))]
@@ -28,8 +46,8 @@ fn generate(_args: GenerateArgs) -> Result<ExitCode> {
 /// Simulates the network once, writes the cycles and the index, prints a summary.
 #[cfg(feature = "sumo")]
 fn generate(a: GenerateArgs) -> Result<ExitCode> {
-    use anyhow::Context;
-    use h2hev::sumo::{parse_places, Place, Request, SumoEnv};
+    use crate::cli::CarFollowingArg;
+    use h2hev::sumo::{parse_places, CarFollowing, Driver, Place, Request, SumoEnv};
     use std::time::Instant;
 
     let started = Instant::now();
@@ -58,6 +76,17 @@ fn generate(a: GenerateArgs) -> Result<ExitCode> {
         demand: a.demand,
         duration_s: a.duration,
         log_path: a.log,
+        driver: Driver {
+            model: a.car_following.map(|m| match m {
+                CarFollowingArg::Krauss => CarFollowing::Krauss,
+                CarFollowingArg::Eidm => CarFollowing::Eidm,
+            }),
+            sigma: a.sigma,
+            tau: a.tau,
+            accel: a.accel,
+            decel: a.decel,
+        }
+        .validated()?,
     };
     let env = SumoEnv::locate()?;
     let generated = env.generate(&request)?;
@@ -67,6 +96,9 @@ fn generate(a: GenerateArgs) -> Result<ExitCode> {
         .with_context(|| format!("writing the missions to {}", a.out.display()))?;
     let wall_s = started.elapsed().as_secs_f64();
     let written = generated.missions.len();
+    for (key, value) in &generated.metadata {
+        println!("{key}: {value}");
+    }
     println!(
         "{written} missions written to {} (dropped: {} teleported, {} unfinished, \
          {} hard braking; simulated {:.0} s; wall {:.1} s, {:.1} missions/min)",

@@ -8,7 +8,9 @@
 //!
 //! - `<mission_id>.csv`, one cycle per mission, with the comment lines
 //!   `# source: sumo <version> libsumo`, `# network`, `# seed`, `# vehicle`,
-//!   `# route`, the header `time_s,speed_mps,altitude_m,distance_m` and rows
+//!   `# route`, the run's further lines ([`Generated::metadata`]: `# terrain`
+//!   for a network without real heights, `# driver` for a driver other than
+//!   SUMO's default), the header `time_s,speed_mps,altitude_m,distance_m` and rows
 //!   formatted `%.0f,%.4f,%.3f,%.3f` (time relative to the first sample);
 //! - `index.csv` with the columns
 //!   `mission_id,network,seed,duration_s,distance_m,elevation_gain_m,stops`,
@@ -74,6 +76,8 @@ pub struct Generated {
     pub dropped_hard_braking: usize,
     /// Simulated time in s.
     pub simulated_s: f64,
+    /// Further `(key, value)` comment lines of every cycle file, after `# route`.
+    pub metadata: Vec<(String, String)>,
     /// Completed missions, sorted by vehicle id.
     pub missions: Vec<GeneratedMission>,
 }
@@ -115,8 +119,15 @@ impl GeneratedMission {
         self.distance_m.last().copied().unwrap_or(0.0)
     }
 
-    /// The text of this mission's cycle file (see the module documentation).
-    pub fn cycle_csv(&self, sumo_version: &str, network: &str, seed: u64) -> String {
+    /// The text of this mission's cycle file (see the module documentation),
+    /// with the `metadata` lines after `# route`.
+    pub fn cycle_csv(
+        &self,
+        sumo_version: &str,
+        network: &str,
+        seed: u64,
+        metadata: &[(String, String)],
+    ) -> String {
         let mut out = String::with_capacity(64 * (self.time_s.len() + 8) + self.route.len());
         for line in [
             format!("# source: sumo {sumo_version} libsumo"),
@@ -124,7 +135,10 @@ impl GeneratedMission {
             format!("# seed: {seed}"),
             format!("# vehicle: {}", self.vehicle_id),
             format!("# route: {}", self.route),
-        ] {
+        ]
+        .into_iter()
+        .chain(metadata.iter().map(|(k, v)| format!("# {k}: {v}")))
+        {
             out.push_str(&line);
             out.push('\n');
         }
@@ -169,6 +183,7 @@ impl GeneratedMission {
         sumo_version: &str,
         network: &str,
         seed: u64,
+        metadata: &[(String, String)],
     ) -> Result<Cycle, CycleError> {
         let t0 = self.time_s.first().copied().unwrap_or(0.0);
         let cycle = Cycle::new(
@@ -178,12 +193,15 @@ impl GeneratedMission {
             Some(self.altitude_m.clone()),
             None,
         )?;
-        Ok(cycle
+        let cycle = cycle
             .with_metadata("source", format!("sumo {sumo_version} libsumo"))
             .with_metadata("network", network)
             .with_metadata("seed", seed.to_string())
             .with_metadata("vehicle", self.vehicle_id.as_str())
-            .with_metadata("route", self.route.as_str()))
+            .with_metadata("route", self.route.as_str());
+        Ok(metadata
+            .iter()
+            .fold(cycle, |c, (k, v)| c.with_metadata(k.as_str(), v.as_str())))
     }
 }
 
@@ -221,7 +239,7 @@ impl Generated {
                 "{}.csv",
                 mission_id(&self.network, self.seed, &m.vehicle_id)
             ));
-            let text = m.cycle_csv(&self.sumo_version, &self.network, self.seed);
+            let text = m.cycle_csv(&self.sumo_version, &self.network, self.seed, &self.metadata);
             std::fs::write(&path, text).map_err(io(&path))?;
             paths.push(path);
         }
@@ -260,6 +278,7 @@ mod tests {
             dropped_unfinished: 1,
             dropped_hard_braking: 0,
             simulated_s: 100.0,
+            metadata: Vec::new(),
             missions: vec![mission("m00002"), mission("m00001")],
         }
     }
@@ -272,13 +291,30 @@ mod tests {
 
     #[test]
     fn cycle_csv_has_bridge_layout() {
-        let text = mission("m00001").cycle_csv("1.28.0", "monaco", 7);
+        let text = mission("m00001").cycle_csv("1.28.0", "monaco", 7, &[]);
         let want = "# source: sumo 1.28.0 libsumo\n# network: monaco\n# seed: 7\n\
                     # vehicle: m00001\n# route: a b -c#1\n\
                     time_s,speed_mps,altitude_m,distance_m\n\
                     0,0.0000,10.000,0.000\n1,1.2346,10.500,0.600\n2,0.0500,10.250,1.200\n\
                     3,2.0000,10.760,2.200\n4,0.0000,10.700,3.000\n";
         assert_eq!(text, want);
+    }
+
+    #[test]
+    fn further_metadata_lines_follow_the_route_and_read_back() {
+        let meta = vec![
+            ("terrain".to_string(), "flat reference".to_string()),
+            ("driver".to_string(), "carFollowModel=EIDM tau=1.2".to_string()),
+        ];
+        let text = mission("m00001").cycle_csv("1.28.0", "berlin", 7, &meta);
+        assert!(text.contains(
+            "# route: a b -c#1\n# terrain: flat reference\n\
+             # driver: carFollowModel=EIDM tau=1.2\ntime_s,"
+        ));
+        let c = Cycle::from_reader("m.csv", text.as_bytes()).unwrap();
+        assert_eq!(c.metadata_value("terrain"), Some("flat reference"));
+        let direct = mission("m00001").to_cycle("1.28.0", "berlin", 7, &meta).unwrap();
+        assert_eq!(direct.metadata, c.metadata);
     }
 
     #[test]
@@ -294,14 +330,14 @@ mod tests {
     #[test]
     fn cycle_file_reads_back_as_a_cycle() {
         let g = generated();
-        let text = g.missions[0].cycle_csv(&g.sumo_version, &g.network, g.seed);
+        let text = g.missions[0].cycle_csv(&g.sumo_version, &g.network, g.seed, &g.metadata);
         let c = Cycle::from_reader("m.csv", text.as_bytes()).unwrap();
         assert_eq!(c.len(), 5);
         assert_eq!(c.metadata_value("vehicle"), Some("m00002"));
         let z = c.altitude_m.as_ref().unwrap();
         assert!((z[3] - 10.76).abs() < 1e-9);
         let direct = g.missions[0]
-            .to_cycle(&g.sumo_version, &g.network, g.seed)
+            .to_cycle(&g.sumo_version, &g.network, g.seed, &g.metadata)
             .unwrap();
         assert_eq!(direct.name, "monaco-s7-m00002");
         assert!((direct.time_s[0]).abs() < 1e-12 && (direct.time_s[4] - 4.0).abs() < 1e-12);

@@ -161,7 +161,7 @@ impl Parts {
             time_s: [0.0; 3],
         };
         for &s in stages {
-            let k = class(s);
+            let k = speed_class(s);
             parts.distance_m[k] += s;
             parts.time_s[k] += 1.0;
         }
@@ -169,8 +169,9 @@ impl Parts {
     }
 }
 
-/// 0 urban, 1 rural, 2 motorway.
-fn class(speed_mps: f64) -> usize {
+/// RDE speed class of a speed in m/s: 0 urban (≤ [`URBAN_MAX_KMH`]), 1 rural
+/// (≤ [`RURAL_MAX_KMH`]), 2 motorway (above).
+pub fn speed_class(speed_mps: f64) -> usize {
     let kmh = speed_mps * 3.6;
     match kmh {
         k if k <= URBAN_MAX_KMH => 0,
@@ -287,7 +288,7 @@ fn order_fit(stages: &[f64], total_m: f64) -> f64 {
     let mut prefix = vec![[0.0f64; 3]; n + 1];
     for (k, &s) in stages.iter().enumerate() {
         prefix[k + 1] = prefix[k];
-        prefix[k + 1][class(s)] += s;
+        prefix[k + 1][speed_class(s)] += s;
     }
     let motorway_total = prefix[n][2];
     let mut best_urban_minus_rural = f64::NEG_INFINITY;
