@@ -227,3 +227,100 @@ fn mission_rde_flag_prints_the_rules_and_adds_them_to_json() {
     let v: serde_json::Value = serde_json::from_slice(&plain.stdout).unwrap();
     assert!(v.get("rde").is_none());
 }
+
+/// A folder set of two copies of v = 0, 2, 4, 4, 2, 0 m/s (RPA 8/12 m/s²,
+/// (v·a⁺)_95 = 4 m²/s³, idle 1/3, 83.3333 stops/km; see
+/// `mission::realism` tests) and the recorded real drive as the reference.
+#[test]
+fn cycles_compare_prints_and_writes_the_statistics_of_each_set() {
+    let dir = tempfile::tempdir().unwrap();
+    let set = dir.path().join("set");
+    std::fs::create_dir(&set).unwrap();
+    let trip = Cycle::new(
+        "t",
+        (0..6).map(f64::from).collect(),
+        vec![0.0, 2.0, 4.0, 4.0, 2.0, 0.0],
+        None,
+        None,
+    )
+    .unwrap();
+    for id in ["a", "b"] {
+        trip.write_csv(&set.join(format!("{id}.csv"))).unwrap();
+    }
+    std::fs::write(set.join("index.csv"), "mission_id\na\nb\n").unwrap();
+    let real = Path::new(env!("CARGO_MANIFEST_DIR")).join("cycles/real_driving.csv");
+    let (csv_path, safd_path) = (dir.path().join("s.csv"), dir.path().join("safd.csv"));
+    let out = Command::new(env!("CARGO_BIN_EXE_h2hev"))
+        .args(["cycles", "compare"])
+        .arg(&real)
+        .arg(&set)
+        .arg("--out")
+        .arg(&csv_path)
+        .arg("--safd-out")
+        .arg(&safd_path)
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let stdout = String::from_utf8(out).unwrap();
+    assert!(
+        stdout.contains("SAFD distance to") && stdout.contains("few samples"),
+        "{stdout}"
+    );
+    let text = std::fs::read_to_string(&csv_path).unwrap();
+    let mut rows = csv::Reader::from_reader(text.as_bytes());
+    let header = rows.headers().unwrap().clone();
+    let records: Vec<csv::StringRecord> = rows.records().map(Result::unwrap).collect();
+    assert_eq!(records.len(), 2);
+    let field = |r: &csv::StringRecord, name: &str| -> String {
+        let i = header.iter().position(|h| h == name).unwrap();
+        r[i].to_string()
+    };
+    let num = |r: &csv::StringRecord, name: &str| field(r, name).parse::<f64>().unwrap();
+    let mine = &records[1];
+    assert_eq!(field(mine, "cycles"), "2");
+    // six significant digits: tolerance 1e-5 relative
+    for (name, want) in [
+        ("rpa_mps2", 8.0 / 12.0),
+        ("va_pos_p95_m2ps3", 4.0),
+        ("idle_share", 1.0 / 3.0),
+        ("stops_per_km", 1.0 / 0.012),
+        ("urban_time_share", 1.0),
+    ] {
+        let got = num(mine, name);
+        assert!((got - want).abs() <= 1e-5 * want, "{name}: {got} vs {want}");
+    }
+    assert_eq!(field(mine, "rural_mean_kmh"), "");
+    // the reference has distance 0 to itself and a positive one to the set
+    assert_eq!(num(&records[0], "safd_tv"), 0.0);
+    assert!(num(mine, "safd_hellinger") > 0.1);
+    let safd = std::fs::read_to_string(&safd_path).unwrap();
+    assert!(safd.starts_with("set,v_lo_kmh,v_hi_kmh,a_lo_mps2,a_hi_mps2,count,share\n"));
+    let set_cells: u64 = safd
+        .lines()
+        .filter(|l| l.contains("/set,"))
+        .map(|l| l.split(',').nth(5).unwrap().parse::<u64>().unwrap())
+        .sum();
+    assert_eq!(set_cells, 12);
+}
+
+#[test]
+fn cycles_compare_names_a_missing_set_and_a_foreign_reference() {
+    let dir = tempfile::tempdir().unwrap();
+    let real = Path::new(env!("CARGO_MANIFEST_DIR")).join("cycles/real_driving.csv");
+    Command::new(env!("CARGO_BIN_EXE_h2hev"))
+        .args(["cycles", "compare"])
+        .arg(&real)
+        .arg(dir.path())
+        .assert()
+        .failure()
+        .stderr(predicates::str::contains("has no index.csv"));
+    Command::new(env!("CARGO_BIN_EXE_h2hev"))
+        .args(["cycles", "compare"])
+        .arg(&real)
+        .args(["--reference", "cycles/wltc_class3b.csv"])
+        .assert()
+        .failure()
+        .stderr(predicates::str::contains("not one of the sets"));
+}

@@ -412,3 +412,114 @@ fn a_new_set_never_mixes_with_an_older_one() {
         listed
     );
 }
+
+#[test]
+fn bayreuth_missions_carry_the_dem_heights_of_both_tiles() {
+    let out = out_dir("bayreuth");
+    h2hev()
+        .args(["cycles", "generate", "--network", "bayreuth"])
+        .args(["--missions", "2", "--seed", "3", "--demand", "0.05"])
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .success()
+        .stdout(contains("2 missions written").and(contains("terrain:").not()));
+    let paths = cycle_paths(&out);
+    assert_eq!(paths.len(), 2);
+    for p in &paths {
+        let c = Cycle::read_csv(p).unwrap();
+        let z = c.altitude_m.as_ref().unwrap();
+        let (lo, hi) = z
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(a, b), &v| (a.min(v), b.max(v)));
+        // the network's lane heights span 308-489 m
+        assert!(
+            lo >= 300.0 && hi <= 495.0 && hi - lo >= 20.0,
+            "{}: altitude {lo:.0}-{hi:.0} m",
+            p.display()
+        );
+        assert_eq!(c.metadata_value("network"), Some("bayreuth"));
+        assert_eq!(c.metadata_value("terrain"), None);
+    }
+}
+
+#[test]
+fn berlin_missions_are_flat_and_labelled_as_the_flat_reference() {
+    let out = out_dir("berlin-flat");
+    h2hev()
+        .args(["cycles", "generate", "--network", "berlin"])
+        .args(["--missions", "1", "--seed", "1", "--duration", "3000"])
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .success()
+        .stdout(contains("terrain: flat reference"));
+    for p in cycle_paths(&out) {
+        let c = Cycle::read_csv(&p).unwrap();
+        assert!(c.altitude_m.as_ref().unwrap().iter().all(|z| *z == 0.0));
+        let note = c.metadata_value("terrain").unwrap_or_default();
+        assert!(note.starts_with("flat reference"), "{note}");
+    }
+}
+
+/// The seed-1 run again with EIDM at 1.5 m/s²: the same routes (the demand's
+/// draws do not depend on the driver), other speeds, a `# driver:` line, and
+/// no acceleration above the vType's 1.5 m/s² (speeds written to 4 decimals).
+#[test]
+fn car_following_option_changes_only_the_driving() {
+    let out = out_dir("eidm");
+    h2hev()
+        .args([
+            "cycles",
+            "generate",
+            "--network",
+            "monaco",
+            "--duration",
+            DURATION,
+        ])
+        .args(["--missions", &MISSIONS.to_string(), "--seed", "1"])
+        .args(["--car-following", "eidm", "--accel", "1.5"])
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .success()
+        .stdout(contains("driver: carFollowModel=EIDM accel=1.5"));
+    let default = files(seed1());
+    let mut shared = 0;
+    for p in cycle_paths(&out) {
+        let c = Cycle::read_csv(&p).unwrap();
+        assert_eq!(
+            c.metadata_value("driver"),
+            Some("carFollowModel=EIDM accel=1.5")
+        );
+        let peak = c
+            .speed_mps
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .fold(f64::MIN, f64::max);
+        assert!(peak <= 1.5 + 1e-3, "{}: a = {peak} m/s²", p.display());
+        let name = p.file_name().unwrap().to_string_lossy().into_owned();
+        if let Some(bytes) = default.get(&name) {
+            let base = Cycle::from_reader(&name, bytes.as_slice()).unwrap();
+            assert_eq!(c.metadata_value("route"), base.metadata_value("route"));
+            assert_ne!(c.speed_mps, base.speed_mps, "{name}");
+            shared += 1;
+        }
+    }
+    assert!(
+        shared >= 2,
+        "only {shared} missions in common with the default run"
+    );
+}
+
+#[test]
+fn out_of_range_driver_value_is_refused_before_simulating() {
+    h2hev()
+        .args(["cycles", "generate", "--network", "monaco"])
+        .args(["--missions", "1", "--seed", "1", "--decel", "12"])
+        .arg("--out")
+        .arg(out_dir("decel-12"))
+        .assert()
+        .failure()
+        .stderr(contains("--decel 12").and(contains("(0, 9] m/s²")));
+}

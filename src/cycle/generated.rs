@@ -304,7 +304,10 @@ mod tests {
     fn further_metadata_lines_follow_the_route_and_read_back() {
         let meta = vec![
             ("terrain".to_string(), "flat reference".to_string()),
-            ("driver".to_string(), "carFollowModel=EIDM tau=1.2".to_string()),
+            (
+                "driver".to_string(),
+                "carFollowModel=EIDM tau=1.2".to_string(),
+            ),
         ];
         let text = mission("m00001").cycle_csv("1.28.0", "berlin", 7, &meta);
         assert!(text.contains(
@@ -313,7 +316,9 @@ mod tests {
         ));
         let c = Cycle::from_reader("m.csv", text.as_bytes()).unwrap();
         assert_eq!(c.metadata_value("terrain"), Some("flat reference"));
-        let direct = mission("m00001").to_cycle("1.28.0", "berlin", 7, &meta).unwrap();
+        let direct = mission("m00001")
+            .to_cycle("1.28.0", "berlin", 7, &meta)
+            .unwrap();
         assert_eq!(direct.metadata, c.metadata);
     }
 

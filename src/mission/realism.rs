@@ -67,12 +67,12 @@ pub enum RealismError {
         reason: String,
     },
     /// A cycle of a set cannot be read.
-    #[error("set {set}: {source}")]
+    #[error("set {set}: {cause}")]
     Cycle {
         /// The set as given.
         set: String,
         /// The reader's error (names the file and line).
-        source: CycleError,
+        cause: CycleError,
     },
 }
 
@@ -215,9 +215,8 @@ impl ClassStats {
         let rpa = (distance > 0.0).then(|| va.iter().sum::<f64>() / distance);
         let p95 = nearest_rank(&mut va, 0.95);
         let mean_kmh = (n > 0).then(|| distance / n as f64 * 3.6);
-        let dynamics = mean_kmh.map(|m| {
-            Dynamics::judge(m, positive, p95.unwrap_or(0.0), rpa.unwrap_or(0.0))
-        });
+        let dynamics =
+            mean_kmh.map(|m| Dynamics::judge(m, positive, p95.unwrap_or(0.0), rpa.unwrap_or(0.0)));
         ClassStats {
             time_share: n as f64 / total.max(1) as f64,
             mean_speed_kmh: mean_kmh,
@@ -235,9 +234,9 @@ impl SetStats {
         let mut all = Vec::new();
         let mut stops = 0;
         for c in cycles {
-            all.extend(samples(c).map_err(|source| RealismError::Cycle {
+            all.extend(samples(c).map_err(|cause| RealismError::Cycle {
                 set: name.to_string(),
-                source,
+                cause,
             })?);
             stops += count_stops(&c.speed_mps);
         }
@@ -329,9 +328,9 @@ pub fn read_set(path: &Path) -> Result<Vec<Cycle>, RealismError> {
     files
         .iter()
         .map(|f| {
-            Cycle::read_csv(f).map_err(|source| RealismError::Cycle {
+            Cycle::read_csv(f).map_err(|cause| RealismError::Cycle {
                 set: set.clone(),
-                source,
+                cause,
             })
         })
         .collect()

@@ -114,12 +114,18 @@ mod tests {
             tau: Some(0.0),
             ..Driver::default()
         });
-        assert!(msg.contains("--tau 0") && msg.contains("(0, 10] s"), "{msg}");
+        assert!(
+            msg.contains("--tau 0") && msg.contains("(0, 10] s"),
+            "{msg}"
+        );
         let msg = bad(Driver {
             sigma: Some(1.5),
             ..Driver::default()
         });
-        assert!(msg.contains("--sigma 1.5") && msg.contains("[0, 1]"), "{msg}");
+        assert!(
+            msg.contains("--sigma 1.5") && msg.contains("[0, 1]"),
+            "{msg}"
+        );
         let msg = bad(Driver {
             decel: Some(f64::NAN),
             ..Driver::default()

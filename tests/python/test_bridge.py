@@ -17,6 +17,7 @@ sys.path.insert(0, str(REPO / "scripts"))
 import net_grades  # noqa: E402
 import srtm  # noqa: E402
 import sumo_bridge  # noqa: E402
+import sumo_driver  # noqa: E402
 
 SEED = 7
 MISSIONS = 3
@@ -173,6 +174,43 @@ class NetworkGrades(unittest.TestCase):
         stats = net_grades.grade_stats(REPO / "sumo-networks" / "andorra" / "andorra.net.xml.gz")
         self.assertLessEqual(stats["p99"], 15.0, stats)
         self.assertGreater(stats["lane_km"], 800.0, stats)
+
+    def test_bayreuth_car_lane_p99_grade_at_most_15_percent(self):
+        stats = net_grades.grade_stats(REPO / "sumo-networks" / "bayreuth" / "bayreuth.net.xml.gz")
+        self.assertLessEqual(stats["p99"], 15.0, stats)
+        self.assertGreater(stats["p50"], 0.5, stats)  # real relief, not flat
+        self.assertGreater(stats["lane_km"], 300.0, stats)
+
+    def test_berlin_is_flat(self):
+        stats = net_grades.grade_stats(REPO / "sumo-networks" / "berlin" / "berlin.net.xml.gz")
+        self.assertEqual(stats["max"], 0.0, stats)
+
+
+class DriverOptions(unittest.TestCase):
+    """scripts/sumo_driver.py: validation and the vType file."""
+
+    def test_no_option_is_the_default_driver(self):
+        self.assertTrue(sumo_driver.driver_of().is_default())
+        self.assertEqual(sumo_bridge.extra_metadata("monaco", sumo_driver.driver_of()), [])
+
+    def test_values_go_into_the_vtype_and_the_description_in_order(self):
+        d = sumo_driver.driver_of("eidm", tau=1.2, accel=1.5)
+        self.assertEqual(d.describe(), "carFollowModel=EIDM tau=1.2 accel=1.5")
+        self.assertIn('<vType id="DEFAULT_VEHTYPE" vClass="passenger" carFollowModel="EIDM" '
+                      'tau="1.2" accel="1.5"/>', d.vtype_xml())
+        self.assertEqual(sumo_bridge.extra_metadata("berlin", d)[1],
+                         ("driver", "carFollowModel=EIDM tau=1.2 accel=1.5"))
+        self.assertEqual(sumo_bridge.extra_metadata("berlin", d)[0][0], "terrain")
+
+    def test_bad_values_are_named(self):
+        for kwargs, text in (({"car_following": "idm"}, "car_following 'idm'"),
+                             ({"sigma": 1.5}, "sigma must be a number in [0, 1]"),
+                             ({"tau": 0}, "tau must be a number in (0, 10]"),
+                             ({"decel": float("nan")}, "decel must be"),
+                             ({"car_following": "eidm", "sigma": 0.1}, "EIDM does not use it")):
+            with self.assertRaises(ValueError) as ctx:
+                sumo_driver.driver_of(**kwargs)
+            self.assertIn(text, str(ctx.exception))
 
 
 class VoidFill(unittest.TestCase):

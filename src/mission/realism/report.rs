@@ -53,12 +53,13 @@ impl Comparison {
     ) -> Result<Comparison, RealismError> {
         let reference = match reference {
             None => 0,
-            Some(r) => paths.iter().position(|p| p == r).ok_or_else(|| {
-                RealismError::Set {
+            Some(r) => paths
+                .iter()
+                .position(|p| p == r)
+                .ok_or_else(|| RealismError::Set {
                     path: r.display().to_string(),
                     reason: "the reference is not one of the sets; give it as a SET too".into(),
-                }
-            })?,
+                })?,
         };
         let sets = paths
             .iter()
@@ -88,12 +89,24 @@ impl Comparison {
         .map(String::from)
         .to_vec();
         for c in CLASS_NAMES {
-            for f in ["time_share", "mean_kmh", "rpa_mps2", "va_pos_p95_m2ps3", "dynamics"] {
+            for f in [
+                "time_share",
+                "mean_kmh",
+                "rpa_mps2",
+                "va_pos_p95_m2ps3",
+                "dynamics",
+            ] {
                 header.push(format!("{c}_{f}"));
             }
         }
         header.extend(
-            ["safd_tv", "safd_hellinger", "urban_safd_tv", "urban_safd_hellinger"].map(String::from),
+            [
+                "safd_tv",
+                "safd_hellinger",
+                "urban_safd_tv",
+                "urban_safd_hellinger",
+            ]
+            .map(String::from),
         );
         let mut w = csv::Writer::from_writer(Vec::new());
         let mut write = |record: Vec<String>| {
@@ -166,7 +179,13 @@ impl Comparison {
     /// distances to the reference.
     pub fn table(&self) -> String {
         let mut out = String::new();
-        let name_w = self.sets.iter().map(|s| s.name.len()).max().unwrap_or(3).max(3);
+        let name_w = self
+            .sets
+            .iter()
+            .map(|s| s.name.len())
+            .max()
+            .unwrap_or(3)
+            .max(3);
         let _ = writeln!(
             out,
             "{:<name_w$} {:>6} {:>8} {:>7} {:>6} {:>7} {:>7} {:>6} {:>6}",
@@ -214,23 +233,14 @@ impl Comparison {
         let _ = writeln!(
             out,
             "\nSAFD distance to {}\n{:<name_w$} {:>6} {:>6} {:>8} {:>8}",
-            self.sets[self.reference].name,
-            "set",
-            "TV",
-            "H",
-            "urban TV",
-            "urban H",
+            self.sets[self.reference].name, "set", "TV", "H", "urban TV", "urban H",
         );
         for s in &self.sets {
             let (all, urban) = self.distances(s);
             let _ = writeln!(
                 out,
                 "{:<name_w$} {:>6.3} {:>6.3} {:>8.3} {:>8.3}",
-                s.name,
-                all.total_variation,
-                all.hellinger,
-                urban.total_variation,
-                urban.hellinger
+                s.name, all.total_variation, all.hellinger, urban.total_variation, urban.hellinger
             );
         }
         out

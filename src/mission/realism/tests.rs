@@ -56,8 +56,8 @@ fn hard_braking_is_strictly_below_minus_3() {
 #[test]
 fn time_shares_follow_the_rde_speed_classes() {
     let kmh = [
-        0.0, 18.0, 36.0, 50.0, 50.0, 50.0, 50.0, 70.0, 70.0, 70.0, 85.0, 100.0, 100.0, 79.2,
-        58.0, 40.0, 22.0, 5.0, 0.0,
+        0.0, 18.0, 36.0, 50.0, 50.0, 50.0, 50.0, 70.0, 70.0, 70.0, 85.0, 100.0, 100.0, 79.2, 58.0,
+        40.0, 22.0, 5.0, 0.0,
     ];
     let v: Vec<f64> = kmh.iter().map(|k| k / 3.6).collect();
     let s = SetStats::of_cycles("c", &[cycle("c", &v)]).unwrap();
@@ -67,7 +67,10 @@ fn time_shares_follow_the_rde_speed_classes() {
     // motorway: both samples at 100 km/h; a = (100 − 85)/2 and (79.2 − 100)/2 km/h/s
     assert!(close(s.classes[2].mean_speed_kmh.unwrap(), 100.0));
     let a = 7.5 / 3.6;
-    assert!(close(s.classes[2].rpa_mps2.unwrap(), 100.0 / 3.6 * a / (200.0 / 3.6)));
+    assert!(close(
+        s.classes[2].rpa_mps2.unwrap(),
+        100.0 / 3.6 * a / (200.0 / 3.6)
+    ));
 }
 
 /// A set pools its cycles: two copies of a trip have the trip's intensive
@@ -95,7 +98,10 @@ fn rde_dynamics_bounds() {
     assert_eq!(Dynamics::judge(50.0, 149, 99.0, 0.0), Dynamics::FewSamples);
     // v̄ = 100 km/h: bounds 0.0742·100 + 18.966 = 26.386 and 0.025
     assert_eq!(Dynamics::judge(100.0, 500, 26.38, 0.026), Dynamics::Ok);
-    assert_eq!(Dynamics::judge(100.0, 500, 26.39, 0.026), Dynamics::TooDynamic);
+    assert_eq!(
+        Dynamics::judge(100.0, 500, 26.39, 0.026),
+        Dynamics::TooDynamic
+    );
     assert_eq!(Dynamics::judge(100.0, 500, 26.0, 0.024), Dynamics::TooMild);
 }
 
@@ -167,7 +173,10 @@ fn read_set_takes_an_index_folder_or_a_cycle_file() {
     let msg = read_set(&empty.path().join("nope.csv"))
         .unwrap_err()
         .to_string();
-    assert!(msg.contains("nope.csv") && msg.contains("no such file"), "{msg}");
+    assert!(
+        msg.contains("nope.csv") && msg.contains("no such file"),
+        "{msg}"
+    );
     std::fs::write(empty.path().join("index.csv"), "mission_id\ngone\n").unwrap();
     let msg = read_set(empty.path()).unwrap_err().to_string();
     assert!(msg.contains("gone.csv"), "{msg}");
