@@ -462,12 +462,14 @@ fn berlin_missions_are_flat_and_labelled_as_the_flat_reference() {
     }
 }
 
-/// The seed-1 run again with EIDM at 1.5 m/s²: the same routes (the demand's
-/// draws do not depend on the driver), other speeds, a `# driver:` line, and
-/// no acceleration above the vType's 1.5 m/s² (speeds written to 4 decimals).
+/// The seed-1 run again with Krauss at σ = 0.2 and 1.5 m/s²: the same routes
+/// (the demand's draws do not depend on the driver), other speeds, a
+/// `# driver:` line, and no acceleration above the vType's 1.5 m/s² (Krauss
+/// caps v_{k+1} ≤ v_k + a·Δt; speeds written to 4 decimals). EIDM's `accel`
+/// is no such cap (it overshoots by up to 0.3 m/s² at 1 s steps).
 #[test]
 fn car_following_option_changes_only_the_driving() {
-    let out = out_dir("eidm");
+    let out = out_dir("krauss-a1.5");
     h2hev()
         .args([
             "cycles",
@@ -478,19 +480,28 @@ fn car_following_option_changes_only_the_driving() {
             DURATION,
         ])
         .args(["--missions", &MISSIONS.to_string(), "--seed", "1"])
-        .args(["--car-following", "eidm", "--accel", "1.5"])
+        .args([
+            "--car-following",
+            "krauss",
+            "--sigma",
+            "0.2",
+            "--accel",
+            "1.5",
+        ])
         .arg("--out")
         .arg(&out)
         .assert()
         .success()
-        .stdout(contains("driver: carFollowModel=EIDM accel=1.5"));
+        .stdout(contains(
+            "driver: carFollowModel=Krauss sigma=0.2 accel=1.5",
+        ));
     let default = files(seed1());
     let mut shared = 0;
     for p in cycle_paths(&out) {
         let c = Cycle::read_csv(&p).unwrap();
         assert_eq!(
             c.metadata_value("driver"),
-            Some("carFollowModel=EIDM accel=1.5")
+            Some("carFollowModel=Krauss sigma=0.2 accel=1.5")
         );
         let peak = c
             .speed_mps
