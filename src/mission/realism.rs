@@ -24,10 +24,10 @@
 //!   (v·a⁺)_k,95, the 95th percentile of {v_i·a_i : i ∈ k, a_i > 0.1 m/s²}
 //!   (m²/s³; nearest rank: the value of rank ⌈0.95·N⁺_k⌉ in ascending order);
 //! - RDE's verdict on the dynamics of class k ([`Dynamics`]), v̄_k in km/h:
-//!   too dynamic when (v·a⁺)_k,95 > 0.136·v̄_k + 14.44 (v̄_k ≤ 74.6) or
-//!   > 0.0742·v̄_k + 18.966 (v̄_k > 74.6); too mild when
-//!   RPA_k < −0.0016·v̄_k + 0.1755 (v̄_k ≤ 94.05) or < 0.025 (v̄_k > 94.05);
-//!   fewer than 150 samples with a_i > 0.1 m/s² give no verdict;
+//!   too dynamic when (v·a⁺)_k,95 exceeds 0.136·v̄_k + 14.44 (v̄_k ≤ 74.6)
+//!   or 0.0742·v̄_k + 18.966 (v̄_k above 74.6); too mild when RPA_k is below
+//!   −0.0016·v̄_k + 0.1755 (v̄_k ≤ 94.05) or 0.025 (v̄_k above 94.05); fewer
+//!   than 150 samples with a_i above 0.1 m/s² give no verdict;
 //! - the SAFD and the distances between two sets' SAFDs ([`safd`]).
 //!
 //! RDE applies the dynamics rules to one trip; pooled over a set they describe
@@ -72,7 +72,7 @@ pub enum RealismError {
         /// The set as given.
         set: String,
         /// The reader's error (names the file and line).
-        cause: CycleError,
+        cause: Box<CycleError>,
     },
 }
 
@@ -236,7 +236,7 @@ impl SetStats {
         for c in cycles {
             all.extend(samples(c).map_err(|cause| RealismError::Cycle {
                 set: name.to_string(),
-                cause,
+                cause: Box::new(cause),
             })?);
             stops += count_stops(&c.speed_mps);
         }
@@ -330,7 +330,7 @@ pub fn read_set(path: &Path) -> Result<Vec<Cycle>, RealismError> {
         .map(|f| {
             Cycle::read_csv(f).map_err(|cause| RealismError::Cycle {
                 set: set.clone(),
-                cause,
+                cause: Box::new(cause),
             })
         })
         .collect()

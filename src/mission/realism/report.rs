@@ -26,7 +26,7 @@ pub struct Comparison {
 /// Six significant digits, or empty for `None`.
 fn num(v: Option<f64>) -> String {
     match v {
-        Some(x) if x == 0.0 => "0".into(),
+        Some(0.0) => "0".into(),
         Some(x) => {
             let digits = (5 - x.abs().log10().floor() as i32).clamp(0, 12) as usize;
             format!("{x:.digits$}")

@@ -68,7 +68,7 @@ pub fn cell(speed_mps: f64, accel_mps2: f64) -> (usize, usize) {
 /// Lower and upper speed of speed cell `s`, km/h (`None`: open).
 pub fn speed_bounds_kmh(s: usize) -> (f64, Option<f64>) {
     let lo = s as f64 * SPEED_STEP_KMH;
-    (lo, (s + 1 < SPEED_CELLS).then(|| lo + SPEED_STEP_KMH))
+    (lo, (s + 1 < SPEED_CELLS).then_some(lo + SPEED_STEP_KMH))
 }
 
 /// Lower and upper acceleration of acceleration cell `c`, m/s² (`None`: open).
@@ -76,8 +76,8 @@ pub fn accel_bounds_mps2(c: usize) -> (Option<f64>, Option<f64>) {
     let k = c as i64 - ACCEL_HALF_CELLS;
     let centre = k as f64 * ACCEL_STEP_MPS2;
     (
-        (k > -ACCEL_HALF_CELLS).then(|| centre - 0.5 * ACCEL_STEP_MPS2),
-        (k < ACCEL_HALF_CELLS).then(|| centre + 0.5 * ACCEL_STEP_MPS2),
+        (k > -ACCEL_HALF_CELLS).then_some(centre - 0.5 * ACCEL_STEP_MPS2),
+        (k < ACCEL_HALF_CELLS).then_some(centre + 0.5 * ACCEL_STEP_MPS2),
     )
 }
 
