@@ -36,6 +36,8 @@ pub enum Command {
     Study(StudyArgs),
     /// Merge study results (shards) and print KPI tables and statistics.
     Table(TableArgs),
+    /// Statistics over studies (cities): bootstrap intervals, missions needed, regressions on mission features, figures.
+    Analyse(AnalyseArgs),
     /// SVG plots of fronts, studies and engine operating points.
     #[command(subcommand)]
     Plot(PlotCommand),
@@ -370,6 +372,38 @@ pub struct TableArgs {
     /// says what is missing); without it such results are refused.
     #[arg(long)]
     pub allow_partial: bool,
+}
+
+/// `h2hev analyse`
+#[derive(Args, Debug)]
+pub struct AnalyseArgs {
+    /// Study folders written by `h2hev study`, one per city or name (labelled by the
+    /// network of their rows unless --label names them).
+    pub studies: Vec<PathBuf>,
+    /// Label of a study, NAME=DIR (repeatable); a DIR not among the studies is added.
+    #[arg(long, value_name = "NAME=DIR")]
+    pub label: Vec<String>,
+    /// Output folder: analysis.md, kpi_stats.csv, regression.csv, features.csv,
+    /// analysis.json and figures/ (SVG and PNG).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Half-width of the 95 % interval of a mean, in percentage points, for which the
+    /// needed mission count n = ceil((1.96·s/h)²) is given.
+    #[arg(long, default_value_t = 1.0)]
+    pub half_width: f64,
+    /// Bootstrap resamples (at least 100).
+    #[arg(long, default_value_t = 2000)]
+    pub resamples: usize,
+    /// Seed of the bootstrap.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Folder of the studies' cycles (<mission>.csv), searched before the paths in each
+    /// manifest (repeatable); the braking-share feature is computed from them.
+    #[arg(long, value_name = "DIR")]
+    pub cycles: Vec<PathBuf>,
+    /// Do not draw the front cloud (for studies whose fronts/ folder is absent).
+    #[arg(long)]
+    pub no_fronts: bool,
 }
 
 /// `h2hev plot ...`

@@ -5,6 +5,7 @@
 //! battery state of charge → Pareto fronts → KPIs → bulk studies and reports.
 #![warn(missing_docs)]
 
+pub mod analyse;
 pub mod bench;
 pub mod calibrate;
 pub mod components;

@@ -1,5 +1,6 @@
 //! Implementations of the commands: load inputs, call the library, print.
 
+mod analyse;
 mod bench;
 mod calibrate;
 mod cycles;
@@ -32,6 +33,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Bench(a) => bench::run(a),
         Command::Study(a) => study::run(a),
         Command::Table(a) => table::run(a),
+        Command::Analyse(a) => analyse::run(a),
         Command::Plot(c) => plot::run(c),
         Command::Paper(a) => paper::run(a),
         Command::Calibrate(a) => calibrate::run(a),

@@ -29,17 +29,17 @@ pub enum PlotError {
     Data(String),
 }
 
-pub(super) type DrawResult<T = ()> = Result<T, Box<dyn std::error::Error>>;
+pub(crate) type DrawResult<T = ()> = Result<T, Box<dyn std::error::Error>>;
 
-pub(super) fn finish(path: &Path, r: DrawResult) -> Result<(), PlotError> {
+pub(crate) fn finish(path: &Path, r: DrawResult) -> Result<(), PlotError> {
     r.map_err(|e| PlotError::Draw {
         path: path.display().to_string(),
         reason: e.to_string(),
     })
 }
 
-pub(super) const SIZE: (u32, u32) = (960, 680);
-pub(super) const FONT: &str = "sans-serif";
+pub(crate) const SIZE: (u32, u32) = (960, 680);
+pub(crate) const FONT: &str = "sans-serif";
 
 /// Line colour of an architecture (stable across plots).
 pub fn arch_color(arch: Arch) -> RGBColor {
@@ -132,7 +132,7 @@ impl FrontSeries {
     }
 }
 
-fn log_range(values: impl Iterator<Item = f64>, must: &[f64]) -> (f64, f64) {
+pub(crate) fn log_range(values: impl Iterator<Item = f64>, must: &[f64]) -> (f64, f64) {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for v in values
         .chain(must.iter().copied())
@@ -147,7 +147,7 @@ fn log_range(values: impl Iterator<Item = f64>, must: &[f64]) -> (f64, f64) {
     (lo / 1.6, hi * 1.6)
 }
 
-fn lin_range(values: impl Iterator<Item = f64>, must: &[f64], pad: f64) -> (f64, f64) {
+pub(crate) fn lin_range(values: impl Iterator<Item = f64>, must: &[f64], pad: f64) -> (f64, f64) {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for v in values.chain(must.iter().copied()).filter(|v| v.is_finite()) {
         lo = lo.min(v);
@@ -163,7 +163,7 @@ fn lin_range(values: impl Iterator<Item = f64>, must: &[f64], pad: f64) -> (f64,
     (lo - d, hi + d)
 }
 
-pub(super) fn fmt_tick(x: f64) -> String {
+pub(crate) fn fmt_tick(x: f64) -> String {
     let a = x.abs();
     if a == 0.0 {
         "0".into()
@@ -278,28 +278,32 @@ fn draw_tradeoff(path: &Path, title: &str, series: &[FrontSeries]) -> DrawResult
 
 /// A white canvas of the house size, drawn into the SVG file `path`.
 pub(super) fn canvas(path: &Path) -> DrawResult<DrawingArea<SVGBackend<'_>, Shift>> {
+    super::fonts::register()?;
     let root = SVGBackend::new(path, SIZE).into_drawing_area();
     root.fill(&WHITE)?;
     Ok(root)
 }
 
-/// A chart on an SVG canvas with the axes `X` × `Y`.
-pub(super) type HouseChart<'c, 'b, X, Y> = ChartContext<
+/// A chart on a canvas of backend `DB` with the axes `X` × `Y`.
+pub(crate) type HouseChart<'c, DB, X, Y> = ChartContext<
     'c,
-    SVGBackend<'b>,
+    DB,
     Cartesian2d<<X as AsRangedCoord>::CoordDescType, <Y as AsRangedCoord>::CoordDescType>,
 >;
 
 /// The chart of every figure on `area`: the caption (text, font size), the
 /// house margin and x label area, a y label area of `y_label_px`, and the
 /// axes `x` × `y`.
-pub(super) fn house_chart<'b, 'c, X: AsRangedCoord, Y: AsRangedCoord>(
-    area: &DrawingArea<SVGBackend<'b>, Shift>,
+pub(crate) fn house_chart<'c, DB: DrawingBackend, X: AsRangedCoord, Y: AsRangedCoord>(
+    area: &DrawingArea<DB, Shift>,
     (title, caption_px): (&str, u32),
     y_label_px: u32,
     x: X,
     y: Y,
-) -> DrawResult<HouseChart<'c, 'b, X, Y>> {
+) -> DrawResult<HouseChart<'c, DB, X, Y>>
+where
+    DB::ErrorType: 'static,
+{
     Ok(ChartBuilder::on(area)
         .caption(title, (FONT, caption_px))
         .margin(18)
@@ -310,10 +314,10 @@ pub(super) fn house_chart<'b, 'c, X: AsRangedCoord, Y: AsRangedCoord>(
 
 /// The axes of every chart: fonts, no minor grid, a light major grid
 /// (`bold` its opacity).
-pub(super) fn house_mesh<'m, 'a, 'b, X: Ranged, Y: Ranged>(
-    mesh: &'m mut MeshStyle<'a, 'b, X, Y, SVGBackend<'a>>,
+pub(crate) fn house_mesh<'m, 'a, 'b, X: Ranged, Y: Ranged, DB: DrawingBackend>(
+    mesh: &'m mut MeshStyle<'a, 'b, X, Y, DB>,
     bold: f64,
-) -> &'m mut MeshStyle<'a, 'b, X, Y, SVGBackend<'a>> {
+) -> &'m mut MeshStyle<'a, 'b, X, Y, DB> {
     mesh.label_style((FONT, 16))
         .axis_desc_style((FONT, 18))
         .light_line_style(WHITE.mix(0.0))
@@ -321,10 +325,13 @@ pub(super) fn house_mesh<'m, 'a, 'b, X: Ranged, Y: Ranged>(
 }
 
 /// The legend of every chart: upper right, on a translucent white box.
-pub(super) fn draw_legend<'a, CT: CoordTranslate>(
-    chart: &mut ChartContext<'a, SVGBackend<'a>, CT>,
+pub(crate) fn draw_legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
     background: f64,
-) -> DrawResult {
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
     chart
         .configure_series_labels()
         .position(SeriesLabelPosition::UpperRight)
