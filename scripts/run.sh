@@ -12,6 +12,8 @@
 #   results/monaco-200/table.md      per-mission KPIs and statistics (Markdown)
 #   results/monaco-200/stats.md      statistics only
 #   results/monaco-200/plots/        KPI histograms and ΔH2 against mission features (SVG)
+#   results/monaco-200/analysis/     `h2hev analyse`: bootstrap intervals, missions needed,
+#                                    regressions on mission features, figures (SVG, PNG)
 #   results/monaco-200/timing.txt    wall time of every step
 #   results/paper/                   `h2hev paper`: README.md with tables and plots, before → after
 #                                    against results/paper-landed (the report before calibration step 4)
@@ -82,6 +84,10 @@ step "tables and plots"
 "$bin" table "$out/study" --format csv --table stats > "$out/stats.csv"
 "$bin" plot study "$out/study" --out "$out/plots"
 done_step "tables and plots"
+
+step "analysis (h2hev analyse)"
+"$bin" analyse "$out/study" --out "$out/analysis" > /dev/null
+done_step "analysis"
 
 step "the paper's study (h2hev paper)"
 "$bin" paper --out results/paper --before results/paper-landed
