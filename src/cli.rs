@@ -374,6 +374,19 @@ pub struct TableArgs {
     pub allow_partial: bool,
 }
 
+/// A `--label NAME=DIR` of `h2hev analyse`.
+fn parse_label(s: &str) -> Result<(String, PathBuf), String> {
+    match s.split_once('=') {
+        Some((name, dir)) if !name.trim().is_empty() && !dir.trim().is_empty() => {
+            Ok((name.trim().to_string(), PathBuf::from(dir.trim())))
+        }
+        _ => Err(format!(
+            "`{s}`: expected NAME=DIR with a non-empty name and folder, e.g. \
+             monaco=results/monaco-200/study"
+        )),
+    }
+}
+
 /// `h2hev analyse`
 #[derive(Args, Debug)]
 pub struct AnalyseArgs {
@@ -381,8 +394,8 @@ pub struct AnalyseArgs {
     /// network of their rows unless --label names them).
     pub studies: Vec<PathBuf>,
     /// Label of a study, NAME=DIR (repeatable); a DIR not among the studies is added.
-    #[arg(long, value_name = "NAME=DIR")]
-    pub label: Vec<String>,
+    #[arg(long, value_name = "NAME=DIR", value_parser = parse_label)]
+    pub label: Vec<(String, PathBuf)>,
     /// Output folder: analysis.md, kpi_stats.csv, regression.csv, features.csv,
     /// analysis.json and figures/ (SVG and PNG).
     #[arg(long)]

@@ -245,10 +245,17 @@ fn analyse_two_cities_numbers_files_determinism_and_errors() {
     analyse(&f, "an4", &["--cycles", "moved", "--no-fronts"]).success();
     assert!(!f.root.join("an4/figures/fronts_mixed.png").exists());
     analyse(&f, "an5", &["--label", "x"])
-        .failure()
+        .code(64)
         .stderr(contains("expected NAME=DIR"));
+    analyse(
+        &f,
+        "an5",
+        &["--label", "again=flat", "--label", "more=flat"],
+    )
+    .code(2)
+    .stderr(contains("labelled twice"));
     analyse(&f, "an5", &["--half-width", "0"])
-        .failure()
+        .code(2)
         .stderr(contains("--half-width 0"));
     h2hev()
         .current_dir(&f.root)

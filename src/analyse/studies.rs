@@ -4,7 +4,7 @@
 use super::features::{braking_share, mission_of, MissionFeatures};
 use super::AnalyseError;
 use crate::study::{read_rows, Manifest, StudyDir, StudyRow};
-use crate::vehicle::{Arch, VehicleParams};
+use crate::vehicle::{Arch, VehicleSpec};
 use rayon::prelude::*;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -131,7 +131,8 @@ pub fn read_study(src: &StudySource, cycle_dirs: &[PathBuf]) -> Result<Study, An
         });
     }
     let manifest = Manifest::read(&manifest_path)?;
-    let params: VehicleParams =
+    // Only the road load and the masses are needed: the spec, not the model.
+    let params: VehicleSpec =
         serde_json::from_value(manifest.params.clone()).map_err(|e| AnalyseError::Corrupt {
             path: manifest_path.display().to_string(),
             reason: format!("params: {e}"),

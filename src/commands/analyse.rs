@@ -6,7 +6,7 @@ use h2hev::analyse::bootstrap::BootstrapSettings;
 use h2hev::analyse::report::summary_text;
 use h2hev::analyse::studies::StudySource;
 use h2hev::analyse::{analyse, AnalyseConfig};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::ExitCode;
 
 /// Whether two paths name the same folder.
@@ -27,21 +27,17 @@ fn sources(a: &AnalyseArgs) -> Result<Vec<StudySource>> {
             label: None,
         })
         .collect();
-    for l in &a.label {
-        let Some((name, dir)) = l.split_once('=') else {
-            bail!("--label `{l}`: expected NAME=DIR, e.g. --label monaco=results/monaco-200/study");
-        };
-        let (name, dir) = (name.trim(), PathBuf::from(dir.trim()));
-        if name.is_empty() || dir.as_os_str().is_empty() {
-            bail!("--label `{l}`: expected NAME=DIR with a non-empty name and folder");
-        }
-        match out.iter_mut().find(|s| same_dir(&s.dir, &dir)) {
+    for (name, dir) in &a.label {
+        match out.iter_mut().find(|s| same_dir(&s.dir, dir)) {
             Some(s) if s.label.is_some() => {
-                bail!("--label `{l}`: {} is labelled twice", dir.display())
+                bail!(
+                    "--label {name}={}: that study is labelled twice",
+                    dir.display()
+                )
             }
             Some(s) => s.label = Some(name.to_string()),
             None => out.push(StudySource {
-                dir,
+                dir: dir.clone(),
                 label: Some(name.to_string()),
             }),
         }
