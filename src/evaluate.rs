@@ -2,12 +2,15 @@
 //! candidates, Pareto front and KPIs.
 
 mod checks;
+mod explain;
+
+pub use explain::{Blocker, Explanation};
 
 use crate::cycle::GradeOptions;
 use crate::kpi::Kpis;
 use crate::mission::Mission;
 use crate::numfmt::Approx;
-use crate::ocp::{DpSettings, OcpError};
+use crate::ocp::{DpSettings, Infeasible, OcpError};
 use crate::pareto::{compute_front, Front, SweepInput, SweepSettings};
 use crate::simulate::{simulate_base, SimulateError, Simulation};
 use crate::vehicle::candidates::{CandidateGrid, CandidateSet};
@@ -110,14 +113,27 @@ pub enum EvalError {
     #[error(transparent)]
     Base(#[from] SimulateError),
     /// A hybrid has no admissible control at some stage.
-    #[error("{mission}: the {arch} vehicle has no admissible control at t = {time_s} s (torque or power beyond its limits)")]
+    #[error("{mission}: the {arch} vehicle cannot drive the mission: {why}")]
     NotDrivable {
         /// Mission name.
         mission: String,
         /// Architecture.
         arch: Arch,
-        /// Stage start, s.
-        time_s: f64,
+        /// The stage and what stops it.
+        why: Box<Explanation>,
+    },
+    /// No charge-sustaining control exists: where the SoC trajectory
+    /// fails, and (unless the SoC grid is to blame) why, in the vehicle's terms.
+    #[error("{mission}, {arch}: {cause}{}", why.as_ref().map(|w| format!("; {w}")).unwrap_or_default())]
+    Infeasible {
+        /// Mission name.
+        mission: String,
+        /// Architecture.
+        arch: Arch,
+        /// Where the DP found the problem infeasible.
+        cause: Box<Infeasible>,
+        /// The vehicle's side of it.
+        why: Option<Box<Explanation>>,
     },
     /// The base vehicle burns no H2 or emits no NOx: every KPI is relative
     /// to both.
@@ -214,7 +230,7 @@ pub fn candidates(
         Some(k) => Err(EvalError::NotDrivable {
             mission: mission.name.clone(),
             arch,
-            time_s: k as f64 * mission.dt_s,
+            why: Box::new(explain::stage(params, arch, mission, grid, k)),
         }),
         None => Ok(set),
     }
@@ -241,10 +257,26 @@ pub fn evaluate_arch(
         dp: &settings.dp,
         nox_0_g: base.nox_g,
     };
-    let front = compute_front(&input, &settings.sweep).map_err(|cause| EvalError::Ocp {
-        mission: mission.name.clone(),
-        arch,
-        cause,
+    let front = compute_front(&input, &settings.sweep).map_err(|e| match e {
+        OcpError::Infeasible(cause) => EvalError::Infeasible {
+            mission: mission.name.clone(),
+            arch,
+            why: explain::trajectory(
+                params,
+                arch,
+                mission,
+                &settings.candidates,
+                &set,
+                &cause.located,
+            )
+            .map(Box::new),
+            cause,
+        },
+        cause => EvalError::Ocp {
+            mission: mission.name.clone(),
+            arch,
+            cause,
+        },
     })?;
     checks::check_front(&mission.name, arch, &front)?;
     let kpis = Kpis::new(&front, base.h2_g, base.nox_g);

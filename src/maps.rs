@@ -8,6 +8,7 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::numfmt::Num;
 use crate::textfile;
 use grid_csv::parse_grid;
 
@@ -185,6 +186,32 @@ impl Map1d {
     }
 }
 
+/// The rectangle a measured map covers, for messages:
+/// `{name} covers 200–210 rad/s and 0–300 Nm`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Coverage {
+    /// Map name (usually the source file).
+    pub map: String,
+    /// Lowest and highest speed of the grid, rad/s.
+    pub speed_radps: (f64, f64),
+    /// Lowest and highest torque of the grid, Nm.
+    pub torque_nm: (f64, f64),
+}
+
+impl std::fmt::Display for Coverage {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} covers {}–{} rad/s and {}–{} Nm",
+            self.map,
+            Num(self.speed_radps.0),
+            Num(self.speed_radps.1),
+            Num(self.torque_nm.0),
+            Num(self.torque_nm.1)
+        )
+    }
+}
+
 /// Bilinear 2-D map z(speed, torque) on a rectangular grid.
 #[derive(Clone, Debug)]
 pub struct Map2d {
@@ -243,6 +270,16 @@ impl Map2d {
         let lo = z(i, j) + fj * (z(i, j + 1) - z(i, j));
         let hi = z(i + 1, j) + fj * (z(i + 1, j + 1) - z(i + 1, j));
         Some(lo + fi * (hi - lo))
+    }
+
+    /// The rectangle of the grid.
+    pub fn coverage(&self) -> Coverage {
+        let ends = |a: &[f64]| (a[0], a[a.len() - 1]);
+        Coverage {
+            map: self.name.clone(),
+            speed_radps: ends(&self.speeds),
+            torque_nm: ends(&self.torques),
+        }
     }
 
     /// The speed axis, rad/s.

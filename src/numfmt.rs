@@ -47,6 +47,27 @@ impl fmt::Display for Approx {
     }
 }
 
+/// A computed physical quantity shown for a user: rounded to
+/// [`SHORT_SIGNIFICANT`] significant digits, then shown as [`Num`]
+/// (`43.2173` kW → `43.2`, `0.0051234` kWh → `0.00512`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Short(pub f64);
+
+/// Significant digits of [`Short`].
+pub const SHORT_SIGNIFICANT: usize = 3;
+
+impl fmt::Display for Short {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let x = self.0;
+        let rounded = if x.is_finite() {
+            format!("{x:.*e}", SHORT_SIGNIFICANT - 1).parse().unwrap_or(x)
+        } else {
+            x
+        };
+        Num(rounded).fmt(f)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -63,6 +84,21 @@ mod tests {
         ];
         for (x, want) in cases {
             assert_eq!(Approx(x).to_string(), want, "{x:?}");
+        }
+    }
+
+    #[test]
+    fn quantities_keep_three_significant_digits() {
+        let cases = [
+            (43.2173, "43.2"),
+            (0.0051234, "0.00512"),
+            (177_028.0, "177000"),
+            (-10.64, "-10.6"),
+            (1e308, "1e308"),
+            (0.0, "0"),
+        ];
+        for (x, want) in cases {
+            assert_eq!(Short(x).to_string(), want, "{x:?}");
         }
     }
 

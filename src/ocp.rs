@@ -18,9 +18,15 @@
 //! bit-identical to its own solve.
 
 use crate::components::Battery;
-use crate::dp::{self, BatchCost, Family, Problem, SharedStage, StateGrid, Transition};
+use crate::dp::{
+    self, BatchCost, Family, Problem, SharedStage, StateGrid, Termination, Transition,
+};
 use crate::vehicle::candidates::CandidateSet;
 use serde::{Deserialize, Serialize};
+
+mod error;
+
+pub use error::{Infeasible, OcpError};
 
 /// DP settings of the H2-HEV problem.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
@@ -376,22 +382,6 @@ impl OperatingPoint {
     }
 }
 
-/// Errors of an H2-HEV solve.
-#[derive(Debug, thiserror::Error)]
-pub enum OcpError {
-    /// The DP core failed.
-    #[error(transparent)]
-    Dp(#[from] dp::DpError),
-    /// No charge-sustaining solution exists.
-    #[error("no charge-sustaining control exists for weight {weight} ({reason}); the mission may be too demanding for the battery")]
-    Infeasible {
-        /// The NOx weight.
-        weight: f64,
-        /// The solver's termination reason.
-        reason: String,
-    },
-}
-
 /// Largest accepted |SoC_N − SoC_target| of a forward pass that had to
 /// leave the DP's feasible set (see [`crate::dp::boundary`]).
 pub const FINAL_SOC_TOLERANCE: f64 = 1e-3;
@@ -421,7 +411,7 @@ pub fn solve_weight(
         final_window(battery, settings),
         battery.soc_target,
     )?;
-    operating_point(&problem, set, battery, dt, &sol, lambda_n)
+    operating_point(&problem, set, battery, dt, settings, &sol, lambda_n)
 }
 
 /// The final-SoC window [SoC_target, SoC_target + δ].
@@ -454,7 +444,9 @@ pub fn solve_weights(
         let solutions =
             dp::solve_family_with_final_window(&family, &grid, window, battery.soc_target)?;
         for ((problem, sol), &w) in family.members().iter().zip(&solutions).zip(group) {
-            points.push(operating_point(problem, set, battery, dt, sol, w)?);
+            points.push(operating_point(
+                problem, set, battery, dt, settings, sol, w,
+            )?);
         }
     }
     Ok(points)
@@ -467,18 +459,37 @@ fn operating_point(
     set: &CandidateSet,
     battery: &Battery,
     dt: f64,
+    settings: &DpSettings,
     sol: &dp::Solution,
     lambda_n: f64,
 ) -> Result<OperatingPoint, OcpError> {
     let f = &sol.forward;
     let final_soc = *f.states.last().unwrap_or(&battery.soc_target);
-    let sustained = f.states.len() == problem.num_stages() + 1
+    let n_stages = problem.num_stages();
+    let sustained = f.states.len() == n_stages + 1
         && (final_soc - battery.soc_target).abs() <= FINAL_SOC_TOLERANCE;
-    if !sol.is_optimal() && !sustained {
-        return Err(OcpError::Infeasible {
-            weight: lambda_n,
-            reason: format!("{:?}, final SoC {final_soc:.5}", sol.termination),
-        });
+    if !sustained {
+        match &sol.termination {
+            Termination::Optimal => {}
+            Termination::InfeasibleAtStart { located, .. } => {
+                return Err(OcpError::Infeasible(Box::new(Infeasible {
+                    weight: lambda_n,
+                    soc_target: battery.soc_target,
+                    soc_bounds: (battery.soc_min, battery.soc_max),
+                    soc_step: settings.soc_step,
+                    dt_s: dt,
+                    located: located.clone(),
+                })))
+            }
+            Termination::ForwardInfeasible { stage, .. } => {
+                return Err(OcpError::NotSustained {
+                    weight: lambda_n,
+                    left_at_s: (*stage < n_stages).then(|| *stage as f64 * dt),
+                    final_soc,
+                    soc_target: battery.soc_target,
+                })
+            }
+        }
     }
     let choices: Vec<usize> = f
         .candidates

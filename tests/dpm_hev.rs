@@ -11,7 +11,7 @@
 //! - the final SoC must sit in or at the edge of the window [0.55, 0.56].
 
 use h2hev::bench::dpm_hev::{run_dpm_hev, run_dpm_hev_strict, DpmHev};
-use h2hev::dp::Termination;
+use h2hev::dp::{InfeasibleCause, Termination};
 
 fn rel_close(a: f64, b: f64, rel: f64) -> bool {
     (a - b).abs() <= rel * b.abs()
@@ -67,10 +67,15 @@ fn dpm_hev_strict_is_infeasible_on_the_coarse_grid_and_feasible_on_a_finer_one()
     // ΔSoC ≈ −5e-4) makes the lowest finite interval infinite; at some stage
     // no grid point is finite at all.
     let coarse = run_dpm_hev_strict(61, 21).unwrap();
-    assert_eq!(
-        coarse.termination,
-        Termination::InfeasibleAtStart { x0: 0.55 }
-    );
+    // The states reachable from 0.55 do meet the window: the grid alone
+    // stands in the way, and the termination says so.
+    match coarse.termination {
+        Termination::InfeasibleAtStart { x0, located } => {
+            assert_eq!(x0, 0.55);
+            assert_eq!(located.cause, InfeasibleCause::Grid);
+        }
+        t => panic!("expected an infeasible start, got {t:?}"),
+    }
     let fine = run_dpm_hev_strict(121, 41).unwrap();
     assert_eq!(fine.termination, Termination::Optimal);
     assert!((0.55..=0.56).contains(&fine.final_soc), "{fine:?}");

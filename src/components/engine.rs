@@ -3,7 +3,7 @@
 
 use super::engine_checks::{read_fuel_map, read_nox_map};
 use super::ParamError;
-use crate::maps::{Extrapolate, Map1d, Map2d, MapError};
+use crate::maps::{Coverage, Extrapolate, Map1d, Map2d, MapError};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -286,6 +286,18 @@ impl Engine {
     pub fn efficiency(&self, speed: f64, torque: f64) -> Option<f64> {
         let h2 = self.h2_rate_gps(speed, torque)?;
         (h2 > 0.0).then(|| speed * torque / (h2 * 1e-3 * self.lower_heating_value_jpkg))
+    }
+
+    /// The measured maps (fuel first) whose grid does not hold (ω, T), as
+    /// the rectangles they cover; empty for the analytic laws.
+    pub fn maps_missing(&self, speed: f64, torque: f64) -> Vec<Coverage> {
+        let d = self.derived();
+        [&d.fuel_map, &d.nox_map]
+            .into_iter()
+            .flatten()
+            .filter(|m| m.eval(speed, torque).is_none())
+            .map(Map2d::coverage)
+            .collect()
     }
 
     /// Both rates (H2 g/s, NOx g/s) at a feasible operating point, else `None`

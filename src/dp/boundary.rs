@@ -25,6 +25,7 @@ use super::forward::{self, End, ForwardPass, Pick, Termination};
 use super::grid::{StateGrid, ON_POINT_TOL};
 use super::kernel::min_over_candidates;
 use super::problem::{Problem, Stage, Transition};
+use super::reach;
 use super::row::{Boundary, Row};
 use super::scan::best_in_row;
 use super::solver::Solution;
@@ -263,9 +264,11 @@ pub(super) fn finish<P: Problem>(
     let (forward, termination) = if j0.is_finite() {
         forward(problem, grid, values, bounds, x0)
     } else {
+        let last = bounds[problem.num_stages()];
+        let located = reach::locate(problem, grid, x0, Some((last.lo, last.hi)));
         (
             ForwardPass::start_only(x0),
-            Termination::InfeasibleAtStart { x0 },
+            Termination::InfeasibleAtStart { x0, located },
         )
     };
     Solution {

@@ -3,6 +3,7 @@
 
 use super::grid::StateGrid;
 use super::problem::{Problem, Stage, Transition};
+use super::reach::Infeasibility;
 use super::scan::best_strict;
 use super::tables::{CostToGo, Policy};
 
@@ -13,10 +14,13 @@ pub enum Termination {
     /// pass completed every stage.
     Optimal,
     /// The cost-to-go at `x0` is infeasible (`+∞`, or `≥ my_inf` with DPM
-    /// conventions); the forward pass was not run.
+    /// conventions); the forward pass was not run. `located` names the
+    /// first stage at which no state reachable from `x0` goes on.
     InfeasibleAtStart {
         /// The initial state.
         x0: f64,
+        /// Where and why the problem fails, seen forward from `x0`.
+        located: Infeasibility,
     },
     /// The forward pass found no feasible control at `stage` from `state`
     /// (strict: no candidate with a finite cost-to-go; DPM: the interpolated

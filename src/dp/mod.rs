@@ -8,6 +8,8 @@
 //! - [`problem`]: the traits a problem implements ([`Problem`], [`Stage`],
 //!   and [`SharedStage`] for a family) and the [`Transition`] one candidate
 //!   produces;
+//! - [`reach`]: where a problem without a feasible solution fails, seen
+//!   forward from `x0` ([`Infeasibility`]);
 //! - `row`: a cost-to-go row with its feasible interval ([`Boundary`]) and
 //!   its interpolation at a batch of next states;
 //! - `scan`: the best candidate at one state, for every convention;
@@ -60,6 +62,7 @@ pub mod forward;
 pub mod grid;
 mod kernel;
 pub mod problem;
+pub mod reach;
 mod row;
 mod scan;
 pub mod solver;
@@ -72,6 +75,7 @@ pub use forward::{ForwardPass, Termination};
 pub use grid::StateGrid;
 pub use kernel::vector_width;
 pub use problem::{BatchCost, Problem, SharedStage, Stage, Transition};
+pub use reach::{Infeasibility, InfeasibleCause};
 pub use row::Boundary;
 pub use solver::{solve, Conventions, DpOptions, Solution};
 pub use tables::{CostToGo, Policy};

@@ -35,6 +35,7 @@ use super::error::DpError;
 use super::forward::{self, ForwardPass, Termination};
 use super::grid::StateGrid;
 use super::problem::{Problem, Stage, Transition};
+use super::reach;
 use super::scan::best_strict;
 use super::tables::{CostToGo, Policy};
 
@@ -136,9 +137,11 @@ pub fn solve<P: Problem>(
             let (forward, termination) = if j0.is_finite() {
                 forward::forward_strict(problem, grid, &ctg, x0)
             } else {
+                let finite = reach::final_set(grid, terminal_cost, f64::is_finite);
+                let located = reach::locate(problem, grid, x0, finite);
                 (
                     ForwardPass::start_only(x0),
-                    Termination::InfeasibleAtStart { x0 },
+                    Termination::InfeasibleAtStart { x0, located },
                 )
             };
             debug_assert_eq!(ctg.num_rows(), n_stages + 1);
@@ -158,9 +161,11 @@ pub fn solve<P: Problem>(
             let (forward, termination) = if j0 < my_inf {
                 forward::forward_dpm(problem, grid, &out.policy, &terminal, x0)
             } else {
+                let below = reach::final_set(grid, &terminal, |v| v < my_inf);
+                let located = reach::locate(problem, grid, x0, below);
                 (
                     ForwardPass::start_only(x0),
-                    Termination::InfeasibleAtStart { x0 },
+                    Termination::InfeasibleAtStart { x0, located },
                 )
             };
             Ok(Solution {

@@ -117,7 +117,10 @@ proptest! {
             prop_assert_eq!(sol.forward.states.len(), p.table.len() + 1);
             prop_assert_eq!(sol.forward.candidates.len(), p.table.len());
         } else {
-            prop_assert_eq!(&sol.termination, &Termination::InfeasibleAtStart { x0 });
+            prop_assert!(
+                matches!(sol.termination, Termination::InfeasibleAtStart { x0: x, .. } if x == x0),
+                "{:?}", sol.termination
+            );
         }
     }
 }
@@ -328,7 +331,13 @@ fn strict_infeasible_start_is_a_termination_not_an_error() {
     let terminal = [f64::INFINITY; 3];
     let sol = solve(&Scale(1.0), &grid, &terminal, 1.0, &DpOptions::strict()).unwrap();
     assert!(sol.j0.is_infinite());
-    assert_eq!(sol.termination, Termination::InfeasibleAtStart { x0: 1.0 });
+    match sol.termination {
+        Termination::InfeasibleAtStart { x0, located } => {
+            assert_eq!(x0, 1.0);
+            assert_eq!(located.cause, InfeasibleCause::EmptyFinalSet);
+        }
+        t => panic!("expected an infeasible start, got {t:?}"),
+    }
 }
 
 #[test]

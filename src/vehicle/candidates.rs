@@ -27,7 +27,7 @@ use super::architecture::{Arch, Mode};
 use super::params::VehicleParams;
 use crate::components::driveline::{input_torque, output_torque};
 use crate::cycle::STANDSTILL_MPS;
-use crate::mission::Mission;
+use crate::mission::{Mission, WheelDemand};
 use serde::{Deserialize, Serialize};
 
 /// Resolution of the control discretisation.
@@ -168,32 +168,31 @@ impl CandidateSet {
             ..Default::default()
         };
         let b = Builder { p: params, grid };
-        for (k, st) in mission.stages.iter().enumerate() {
-            let s = StageDemand {
-                speed_mps: st.speed_mps,
-                t_req: demand.torque_nm[k],
-                w_wheel: demand.speed_radps[k],
-            };
-            let mut cands = b.electric(&s);
-            match arch {
-                Arch::Base => {}
-                Arch::Parallel => cands.extend(b.parallel_gearbox(&s)),
-                Arch::Series => cands.extend(b.series(&s, &genset)),
-                Arch::Mixed => {
-                    cands.extend(b.series(&s, &genset));
-                    cands.extend(b.mixed_parallel(&s));
-                }
-            }
-            cands.retain(|c| {
-                params.battery.power_ok(c.p)
-                    && c.p.is_finite()
-                    && c.h2.is_finite()
-                    && c.nox.is_finite()
-            });
+        for k in 0..mission.len() {
+            let mut cands = b.stage(arch, &StageDemand::of(mission, &demand, k), &genset);
+            cands.retain(|c| params.battery.power_ok(c.p));
             set.push_stage(cands, grid.prune);
         }
         set
     }
+}
+
+/// The battery terminal powers P_b of every control of stage `k` before
+/// the battery's power limits [P_min, P_max] apply (for messages on a
+/// stage without a candidate), sorted.
+pub fn unlimited_powers(
+    params: &VehicleParams,
+    arch: Arch,
+    mission: &Mission,
+    grid: &CandidateGrid,
+    k: usize,
+) -> Vec<f64> {
+    let demand = mission.wheel_demand(&params.road, params.masses.of(arch));
+    let b = Builder { p: params, grid };
+    let cands = b.stage(arch, &StageDemand::of(mission, &demand, k), &Genset::table(params, grid));
+    let mut powers: Vec<f64> = cands.iter().map(|c| c.p).collect();
+    powers.sort_by(f64::total_cmp);
+    powers
 }
 
 /// Wheel demand of one stage.
@@ -204,6 +203,14 @@ struct StageDemand {
 }
 
 impl StageDemand {
+    fn of(mission: &Mission, demand: &WheelDemand, k: usize) -> Self {
+        StageDemand {
+            speed_mps: mission.stages[k].speed_mps,
+            t_req: demand.torque_nm[k],
+            w_wheel: demand.speed_radps[k],
+        }
+    }
+
     fn standing(&self) -> bool {
         self.speed_mps < STANDSTILL_MPS * 0.5
     }
@@ -265,6 +272,22 @@ struct Builder<'a> {
 }
 
 impl Builder<'_> {
+    /// Every control of one stage whose rates and power are finite.
+    fn stage(&self, arch: Arch, s: &StageDemand, genset: &[GensetPoint]) -> Vec<Cand> {
+        let mut cands = self.electric(s);
+        match arch {
+            Arch::Base => {}
+            Arch::Parallel => cands.extend(self.parallel_gearbox(s)),
+            Arch::Series => cands.extend(self.series(s, genset)),
+            Arch::Mixed => {
+                cands.extend(self.series(s, genset));
+                cands.extend(self.mixed_parallel(s));
+            }
+        }
+        cands.retain(|c| c.p.is_finite() && c.h2.is_finite() && c.nox.is_finite());
+        cands
+    }
+
     fn aux(&self) -> f64 {
         self.p.driveline.aux_power_w
     }

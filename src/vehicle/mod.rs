@@ -3,6 +3,7 @@
 pub mod architecture;
 pub mod candidates;
 pub mod convention;
+pub mod limits;
 pub mod params;
 
 pub use crate::components::Road;
