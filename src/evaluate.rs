@@ -9,7 +9,7 @@ pub use explain::{Blocker, Explanation};
 use crate::cycle::GradeOptions;
 use crate::kpi::Kpis;
 use crate::mission::Mission;
-use crate::numfmt::Approx;
+use crate::numfmt::{Approx, Num};
 use crate::ocp::{DpSettings, Infeasible, OcpError};
 use crate::pareto::{compute_front, Front, SweepInput, SweepSettings};
 use crate::simulate::{simulate_base, SimulateError, Simulation};
@@ -96,7 +96,7 @@ impl Default for Settings {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SettingsError {
     /// The SoC grid step.
-    #[error("--soc-step {0} is out of range; expected a step in (0, 0.05]")]
+    #[error("--soc-step {} is out of range; expected a step in (0, 0.05]", Num(*.0))]
     SocStep(f64),
     /// The control grid.
     #[error("--torque-steps and --speed-steps must be at least 2, --split-steps at least 1")]
@@ -176,8 +176,9 @@ pub enum EvalError {
     },
     /// A KPI is not finite.
     #[error(
-        "{mission}, {arch}: KPI {name} is {value}; likely cause: a front point or a base \
-         value of zero that a KPI divides by"
+        "{mission}, {arch}: KPI {name} is {}; likely cause: a front point or a base \
+         value of zero that a KPI divides by",
+        Approx(*.value)
     )]
     UndefinedKpi {
         /// Mission name.

@@ -32,7 +32,12 @@ pub enum Extrapolate {
 #[derive(Debug, thiserror::Error)]
 pub enum MapError {
     /// An axis is not strictly increasing and finite.
-    #[error("{map}: axis {axis} must be finite and strictly increasing, but entry {index} is {value} after {previous}")]
+    #[error(
+        "{map}: axis {axis} must be finite and strictly increasing, but entry {index} is {} \
+         after {}",
+        Num(*.value),
+        Num(*.previous)
+    )]
     Axis {
         /// Map name or file.
         map: String,
@@ -67,7 +72,10 @@ pub enum MapError {
     },
     /// A value is not finite or violates the map's range.
     #[error(
-        "{map}: value {value} at speed {speed} rad/s, torque {torque} Nm is invalid: {expected}"
+        "{map}: value {} at speed {} rad/s, torque {} Nm is invalid: {expected}",
+        Num(*.value),
+        Num(*.speed),
+        Num(*.torque)
     )]
     Value {
         /// Map name or file.

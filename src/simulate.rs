@@ -15,80 +15,13 @@
 //! convention, see [`crate::vehicle::Convention`]).
 
 use crate::mission::{Mission, WheelDemand};
-use crate::numfmt::Approx;
+use crate::maps::Coverage;
 use crate::vehicle::{Arch, VehicleParams};
 use serde::Serialize;
 
-/// A stage the vehicle cannot drive.
-#[derive(Debug, thiserror::Error, PartialEq)]
-pub enum SimulateError {
-    /// The engine torque needed exceeds full load.
-    #[error("{mission}: at t = {time_s} s the base vehicle needs {required:.1} Nm engine torque at {speed:.1} rad/s (gear {gear}), but full load is {available:.1} Nm; the cycle is too demanding for this vehicle")]
-    Torque {
-        /// Mission name.
-        mission: String,
-        /// Stage start time, s.
-        time_s: f64,
-        /// Required engine torque, Nm.
-        required: f64,
-        /// Full-load torque, Nm.
-        available: f64,
-        /// Engine speed, rad/s.
-        speed: f64,
-        /// Gear (1-based).
-        gear: usize,
-    },
-    /// The engine gives a rate that is not a finite amount ≥ 0.
-    #[error(
-        "{mission}: at t = {time_s} s the base engine at {speed:.1} rad/s and {torque:.1} Nm \
-         gives H2 {} g/s and NOx {} g/s, not finite amounts >= 0; likely cause: an engine \
-         parameter or measured map outside its physical range (`h2hev vehicle check` names it)",
-        Approx(*.h2_gps),
-        Approx(*.nox_gps)
-    )]
-    Unphysical {
-        /// Mission name.
-        mission: String,
-        /// Stage start time, s.
-        time_s: f64,
-        /// Engine speed, rad/s.
-        speed: f64,
-        /// Engine torque, Nm.
-        torque: f64,
-        /// H2 rate, g/s.
-        h2_gps: f64,
-        /// NOx rate, g/s.
-        nox_gps: f64,
-    },
-    /// The engine speed exceeds its maximum.
-    #[error("{mission}: at t = {time_s} s the base vehicle needs {required:.1} rad/s engine speed in gear {gear}, above the maximum {available:.1} rad/s")]
-    Speed {
-        /// Mission name.
-        mission: String,
-        /// Stage start time, s.
-        time_s: f64,
-        /// Required engine speed, rad/s.
-        required: f64,
-        /// Maximum engine speed, rad/s.
-        available: f64,
-        /// Gear (1-based).
-        gear: usize,
-    },
-}
+mod error;
 
-impl SimulateError {
-    /// The error for a stage whose H2 or NOx rate is not a finite amount ≥ 0.
-    fn unphysical(mission: &str, time_s: f64, speed: f64, torque: f64, rates: (f64, f64)) -> Self {
-        SimulateError::Unphysical {
-            mission: mission.to_string(),
-            time_s,
-            speed,
-            torque,
-            h2_gps: rates.0,
-            nox_gps: rates.1,
-        }
-    }
-}
+pub use error::SimulateError;
 
 /// Whether a rate or an amount is finite and ≥ 0.
 fn physical(x: f64) -> bool {
@@ -237,56 +170,27 @@ fn stage(
         nox_mgps: 0.0,
     };
     let wheel_w = t_req * w_w;
-    if t_req <= 0.0 || s.speed_mps <= 0.0 {
+    let Some(op) = engine_point(p, mission, demand, k, p_alt)? else {
         energy.brake_j += (-wheel_w).max(0.0) * dt;
         return Ok(row);
-    }
-    let d = &p.driveline;
+    };
+    let (gear, w_in, w_e, t_in, t_e) = (op.gear, op.w_in, op.w_e, op.t_in, op.t_e);
     let e = &p.engine;
-    let scheduled = d.gear(s.speed_mps);
-    let mut gear = scheduled;
-    let (w_in, w_e, t_in, t_e) = loop {
-        let w_in = w_w * d.gearbox_total_ratio(gear);
-        let w_e = w_in.max(e.speed_min_radps);
-        let t_in = t_req / (d.gearbox_total_ratio(gear) * d.gearbox_total_efficiency());
-        let t_e = t_in + p_alt / w_e;
-        let fits = e.max_torque(w_e).is_some_and(|t_max| t_e <= t_max);
-        let lower_fits = gear > 0 && w_w * d.gearbox_total_ratio(gear - 1) <= e.speed_max_radps;
-        if fits || !lower_fits {
-            break (w_in, w_e, t_in, t_e);
-        }
-        gear -= 1;
-    };
-    let err_speed = || SimulateError::Speed {
-        mission: mission.name.clone(),
-        time_s: row.time_s,
-        required: w_e,
-        available: e.speed_max_radps,
-        gear: gear + 1,
-    };
-    let t_max = e.max_torque(w_e).ok_or_else(err_speed)?;
-    if t_e > t_max {
-        return Err(SimulateError::Torque {
+    if let Some(map) = e.maps_missing(w_e, t_e).into_iter().next() {
+        return Err(map_error(p, mission, demand, k, p_alt, (w_e, t_e), map));
+    }
+    // Speed and full load are checked and the maps cover the point, so
+    // `operate` gives rates; were it not to, the check below refuses NaN.
+    let (h2, nox) = e.operate(w_e, t_e).unwrap_or((f64::NAN, f64::NAN));
+    if !(physical(h2) && physical(nox)) {
+        return Err(SimulateError::Unphysical {
             mission: mission.name.clone(),
             time_s: row.time_s,
-            required: t_e,
-            available: e
-                .max_torque(w_w * d.gearbox_total_ratio(scheduled))
-                .unwrap_or(t_max),
             speed: w_e,
-            gear: scheduled + 1,
+            torque: t_e,
+            h2_gps: h2,
+            nox_gps: nox,
         });
-    }
-    let (h2, nox) = e.operate(w_e, t_e).ok_or_else(err_speed)?;
-    if !(physical(h2) && physical(nox)) {
-        let name = &mission.name;
-        return Err(SimulateError::unphysical(
-            name,
-            row.time_s,
-            w_e,
-            t_e,
-            (h2, nox),
-        ));
     }
     energy.fuel_j += h2 * 1e-3 * e.lower_heating_value_jpkg * dt;
     energy.engine_j += w_e * t_e * dt;
@@ -301,6 +205,107 @@ fn stage(
     row.h2_gps = h2;
     row.nox_mgps = nox * 1e3;
     Ok(row)
+}
+
+/// Where the engine runs at one firing stage.
+struct EnginePoint {
+    gear: usize,
+    w_in: f64,
+    w_e: f64,
+    t_in: f64,
+    t_e: f64,
+}
+
+/// The engine's operating point at stage `k` (None when it is off): the
+/// scheduled gear, or a lower one while full load is not enough and the
+/// engine stays below ω_e,max; an error when no gear gives the torque or
+/// the speed is above ω_e,max.
+fn engine_point(
+    p: &VehicleParams,
+    mission: &Mission,
+    demand: &WheelDemand,
+    k: usize,
+    p_alt: f64,
+) -> Result<Option<EnginePoint>, SimulateError> {
+    let s = mission.stages[k];
+    let (t_req, w_w) = (demand.torque_nm[k], demand.speed_radps[k]);
+    if t_req <= 0.0 || s.speed_mps <= 0.0 {
+        return Ok(None);
+    }
+    let d = &p.driveline;
+    let e = &p.engine;
+    let scheduled = d.gear(s.speed_mps);
+    let mut gear = scheduled;
+    let op = loop {
+        let w_in = w_w * d.gearbox_total_ratio(gear);
+        let w_e = w_in.max(e.speed_min_radps);
+        let t_in = t_req / (d.gearbox_total_ratio(gear) * d.gearbox_total_efficiency());
+        let t_e = t_in + p_alt / w_e;
+        let fits = e.max_torque(w_e).is_some_and(|t_max| t_e <= t_max);
+        let lower_fits = gear > 0 && w_w * d.gearbox_total_ratio(gear - 1) <= e.speed_max_radps;
+        if fits || !lower_fits {
+            break EnginePoint {
+                gear,
+                w_in,
+                w_e,
+                t_in,
+                t_e,
+            };
+        }
+        gear -= 1;
+    };
+    let time_s = k as f64 * mission.dt_s;
+    let Some(t_max) = e.max_torque(op.w_e) else {
+        return Err(SimulateError::Speed {
+            mission: mission.name.clone(),
+            time_s,
+            speed_kmh: s.speed_mps * 3.6,
+            required: op.w_e,
+            available: e.speed_max_radps,
+            gear: op.gear + 1,
+        });
+    };
+    if op.t_e > t_max {
+        return Err(SimulateError::Torque {
+            mission: mission.name.clone(),
+            time_s,
+            speed_kmh: s.speed_mps * 3.6,
+            grade_pct: s.grade * 100.0,
+            required: op.t_e,
+            available: t_max,
+            speed: op.w_e,
+            gear: op.gear + 1,
+            scheduled_gear: scheduled + 1,
+        });
+    }
+    Ok(Some(op))
+}
+
+/// The error for stage `k`, whose point (ω_e, T_e) a measured map does not
+/// cover: the map's grid and the range of points the whole mission needs.
+fn map_error(
+    p: &VehicleParams,
+    mission: &Mission,
+    demand: &WheelDemand,
+    k: usize,
+    p_alt: f64,
+    (w_e, t_e): (f64, f64),
+    coverage: Coverage,
+) -> SimulateError {
+    let points = (0..mission.len())
+        .filter_map(|j| engine_point(p, mission, demand, j, p_alt).ok().flatten());
+    let (lo, hi, t_hi) = points.fold((w_e, w_e, t_e), |(lo, hi, t), op| {
+        (lo.min(op.w_e), hi.max(op.w_e), t.max(op.t_e))
+    });
+    SimulateError::Map {
+        mission: mission.name.clone(),
+        time_s: k as f64 * mission.dt_s,
+        speed: w_e,
+        torque: t_e,
+        coverage,
+        needed_radps: (lo, hi),
+        needed_max_nm: t_hi,
+    }
 }
 
 /// Writes the per-stage trace as CSV.

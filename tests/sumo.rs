@@ -350,7 +350,7 @@ fn malformed_via_place_is_named_before_simulating() {
         .stderr(
             contains("--via")
                 .and(contains("\"1.7194,42.5402;1.73\"").not())
-                .and(contains("place \"1.73\""))
+                .and(contains("place `1.73`"))
                 .and(contains("expected LON,LAT")),
         );
 }

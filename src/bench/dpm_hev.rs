@@ -495,7 +495,7 @@ fn parse_motor_map(text: &str) -> Result<Map2, DpError> {
     let num = |s: &str, line: usize| -> Result<f64, DpError> {
         s.trim()
             .parse::<f64>()
-            .map_err(|_| data_error(file, line, format!("{s:?} is not a number")))
+            .map_err(|_| data_error(file, line, format!("`{}` is not a number", s.trim())))
     };
     let mut reader = csv::Reader::from_reader(text.as_bytes());
     let header = reader

@@ -27,7 +27,8 @@ pub enum Phase {
 }
 
 impl Phase {
-    fn name(self) -> &'static str {
+    /// The phase as the log writes it.
+    pub fn name(self) -> &'static str {
         match self {
             Phase::Search => "search",
             Phase::Recheck => "recheck",

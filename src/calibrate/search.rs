@@ -196,7 +196,7 @@ pub fn run(problem: &Problem<'_>, x0: &[f64]) -> Result<Stop, CalibrateError> {
             argmin::core::TerminationStatus::Terminated(
                 argmin::core::TerminationReason::SolverConverged,
             ) => Stop::Converged,
-            ref other => Stop::Other(format!("{other:?}")),
+            ref other => Stop::Other(other.to_string()),
         }),
         Err(e) if e.downcast_ref::<BudgetSpent>().is_some() => Ok(Stop::Budget),
         Err(e) => match e.downcast::<CalibrateError>() {

@@ -22,6 +22,7 @@
 use super::anchors::Quantity;
 use super::targets::Kpi;
 use super::CalibrateError;
+use crate::numfmt::Num;
 use crate::vehicle::Convention;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -228,14 +229,19 @@ impl CalibrationSpec {
             if !(p.min.is_finite() && p.max.is_finite() && p.min < p.max) {
                 return Err(format!(
                     "parameter `{}`: bounds [{}, {}] must be finite with min < max",
-                    p.key, p.min, p.max
+                    p.key,
+                    Num(p.min),
+                    Num(p.max)
                 ));
             }
             if let Some(s) = p.start {
                 if !(p.min..=p.max).contains(&s) {
                     return Err(format!(
-                        "parameter `{}`: start {s} is outside [{}, {}]",
-                        p.key, p.min, p.max
+                        "parameter `{}`: start {} is outside [{}, {}]",
+                        p.key,
+                        Num(s),
+                        Num(p.min),
+                        Num(p.max)
                     ));
                 }
             }
@@ -272,7 +278,16 @@ impl CalibrationSpec {
                 || g.split_steps < 1
                 || g.points < 3
             {
-                return Err(format!("grid {g:?} is out of range (soc_step in (0, 0.05], torque/speed steps >= 2, split steps >= 1, points >= 3)"));
+                return Err(format!(
+                    "grid soc_step = {}, torque_steps = {}, speed_steps = {}, split_steps = {}, \
+                     points = {} is out of range (soc_step in (0, 0.05], torque/speed steps \
+                     >= 2, split steps >= 1, points >= 3)",
+                    Num(g.soc_step),
+                    g.torque_steps,
+                    g.speed_steps,
+                    g.split_steps,
+                    g.points
+                ));
             }
         }
         Ok(())

@@ -43,7 +43,7 @@ pub fn run(a: CalibrateArgs) -> Result<ExitCode> {
                 bar.set_message(format!("best cost {:.3}", *b));
             }
         } else {
-            bar.set_message(format!("{phase:?}: cost {:.3}", p.cost));
+            bar.set_message(format!("{}: cost {:.3}", phase.name(), p.cost));
         }
     };
     let pool = rayon::ThreadPoolBuilder::new()

@@ -1,7 +1,7 @@
 //! Hydrogen combustion engine (MODEL.md §4): full load, friction, Willans
 //! efficiency, air/fuel ratio λ, H2 consumption and engine-out NOx.
 
-use super::engine_checks::{read_fuel_map, read_nox_map};
+use super::engine_checks::{check_map_speeds, read_fuel_map, read_nox_map};
 use super::ParamError;
 use crate::maps::{Coverage, Extrapolate, Map1d, Map2d, MapError};
 use serde::{Deserialize, Serialize};
@@ -153,12 +153,21 @@ impl Engine {
             self.iso_torque_nm.clone(),
             Extrapolate::Clamp,
         )?;
+        let speeds = (self.speed_min_radps, self.speed_max_radps);
         let fuel_map = match &self.fuel_map_csv {
-            Some(p) => Some(read_fuel_map(&base_dir.join(p))?),
+            Some(p) => {
+                let map = read_fuel_map(&base_dir.join(p))?;
+                check_map_speeds("engine.fuel_map_csv", p, &map, speeds)?;
+                Some(map)
+            }
             None => None,
         };
         let nox_map = match &self.nox_map_csv {
-            Some(p) => Some(read_nox_map(&base_dir.join(p))?),
+            Some(p) => {
+                let map = read_nox_map(&base_dir.join(p))?;
+                check_map_speeds("engine.nox_map_csv", p, &map, speeds)?;
+                Some(map)
+            }
             None => None,
         };
         self.derived = Some(Derived {

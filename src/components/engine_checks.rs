@@ -70,6 +70,33 @@ pub(super) fn read_nox_map(path: &Path) -> Result<Map2d, EngineError> {
     )?)
 }
 
+/// Refuses a measured map (`key`) whose speed axis has no point in
+/// common with the engine's speed range [ω_e,min, ω_e,max]: every
+/// operating point would lie outside it.
+pub(super) fn check_map_speeds(
+    key: &str,
+    path: &Path,
+    map: &Map2d,
+    speeds: (f64, f64),
+) -> Result<(), EngineError> {
+    let c = map.coverage();
+    if c.speed_radps.1 >= speeds.0 && c.speed_radps.0 <= speeds.1 {
+        return Ok(());
+    }
+    Err(EngineError::Param(ParamError {
+        key: key.into(),
+        value: path.display().to_string(),
+        expected: format!(
+            "a map that overlaps the engine's speed range {}–{} rad/s \
+             (engine.speed_min_radps, engine.speed_max_radps), but it covers {}–{} rad/s",
+            Num(speeds.0),
+            Num(speeds.1),
+            Num(c.speed_radps.0),
+            Num(c.speed_radps.1)
+        ),
+    }))
+}
+
 impl Engine {
     /// Checks every parameter without building anything (measured maps are
     /// checked when [`Engine::prepare`] reads them).

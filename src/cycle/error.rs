@@ -160,8 +160,10 @@ pub enum CycleError {
     },
     /// Time does not increase from one sample to the next.
     #[error(
-        "{at}, column time_s: value {time_s} is not greater than the previous time \
-         {previous_s}; expected strictly increasing time in s"
+        "{at}, column time_s: value {} is not greater than the previous time \
+         {}; expected strictly increasing time in s",
+        Num(*.time_s),
+        Num(*.previous_s)
     )]
     TimeNotIncreasing {
         /// Location of the second sample.
@@ -229,11 +231,16 @@ pub enum CycleError {
     },
     /// Two consecutive samples imply an impossible acceleration.
     #[error(
-        "{at}, column {}: speed changes from {speed_prev} to {speed} {} between \
-         t = {time_prev_s} s and t = {time_s} s, an acceleration of {accel_mps2:.3} m/s²; \
+        "{at}, column {}: speed changes from {} to {} {} between \
+         t = {} s and t = {} s, an acceleration of {} m/s²; \
          expected |acceleration| <= {} m/s²",
         .unit.column(),
+        Num(*.speed_prev),
+        Num(*.speed),
         .unit.symbol(),
+        Num(*.time_prev_s),
+        Num(*.time_s),
+        Approx(*.accel_mps2),
         MAX_ACCEL_MPS2
     )]
     Acceleration {

@@ -21,6 +21,7 @@
 //! final state lands in [a, b].
 
 use super::error::DpError;
+use crate::numfmt::Num;
 use super::forward::{self, End, ForwardPass, Pick, Termination};
 use super::grid::{StateGrid, ON_POINT_TOL};
 use super::kernel::min_over_candidates;
@@ -245,7 +246,8 @@ pub(super) fn check_window_inputs(
     if !(window.0.is_finite() && window.1.is_finite() && window.0 <= window.1) {
         return Err(DpError::InvalidProblem(format!(
             "final-state window [{}, {}] must be finite with lower end ≤ upper end",
-            window.0, window.1
+            Num(window.0),
+            Num(window.1)
         )));
     }
     Ok(())

@@ -1,5 +1,6 @@
 //! Errors of the dynamic-programming core.
 
+use crate::numfmt::Num;
 use thiserror::Error;
 
 /// Why a DP solve (or the construction of one of its inputs) was refused.
@@ -11,8 +12,10 @@ use thiserror::Error;
 pub enum DpError {
     /// `StateGrid::linspace` was given bounds or a point count it cannot use.
     #[error(
-        "invalid state grid linspace({lo}, {hi}, {n}): {reason}; \
-         use finite bounds with lo < hi and n >= 2"
+        "invalid state grid linspace({}, {}, {n}): {reason}; \
+         use finite bounds with lo < hi and n >= 2",
+        Num(*.lo),
+        Num(*.hi)
     )]
     InvalidGrid {
         /// Requested lower bound.
@@ -26,8 +29,11 @@ pub enum DpError {
     },
     /// `StateGrid::with_step` was given a step that does not tile `[lo, hi]`.
     #[error(
-        "invalid state grid step {step} on [{lo}, {hi}]: {reason}; \
-         use a positive step that divides hi - lo (to 1e-9 relative)"
+        "invalid state grid step {} on [{}, {}]: {reason}; \
+         use a positive step that divides hi - lo (to 1e-9 relative)",
+        Num(*.step),
+        Num(*.lo),
+        Num(*.hi)
     )]
     InvalidGridStep {
         /// Requested lower bound.
@@ -52,8 +58,10 @@ pub enum DpError {
     },
     /// A terminal-cost entry is NaN or negative infinity.
     #[error(
-        "terminal cost {value} at grid point {index} (x = {state}) is not allowed; \
-         use a finite value, or +inf for an infeasible final state"
+        "terminal cost {} at grid point {index} (x = {}) is not allowed; \
+         use a finite value, or +inf for an infeasible final state",
+        Num(*.value),
+        Num(*.state)
     )]
     TerminalCostInvalid {
         /// Index of the grid point.
@@ -65,8 +73,11 @@ pub enum DpError {
     },
     /// The initial state is NaN or outside the state grid.
     #[error(
-        "initial state x0 = {x0} is outside the state grid [{lo}, {hi}]; \
-         widen the grid or start inside it"
+        "initial state x0 = {} is outside the state grid [{}, {}]; \
+         widen the grid or start inside it",
+        Num(*.x0),
+        Num(*.lo),
+        Num(*.hi)
     )]
     InitialStateOutsideGrid {
         /// The rejected initial state.
@@ -78,7 +89,8 @@ pub enum DpError {
     },
     /// `Conventions::DpmCompat` was given an unusable `my_inf`.
     #[error(
-        "DpmCompat my_inf = {my_inf} is not usable; use a finite, positive value such as 1000"
+        "DpmCompat my_inf = {} is not usable; use a finite, positive value such as 1000",
+        Num(*.my_inf)
     )]
     InvalidMyInf {
         /// The rejected value.

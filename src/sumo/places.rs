@@ -6,6 +6,7 @@
 //! separated by `;`. Whether a place lies inside the network is checked by the
 //! bridge once the network is loaded.
 
+use crate::numfmt::Num;
 use std::fmt;
 use std::str::FromStr;
 
@@ -25,7 +26,7 @@ pub struct Place {
 
 /// A place that cannot be parsed or is out of range.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("place {text:?}: {reason}")]
+#[error("place `{text}`: {reason}")]
 pub struct PlaceError {
     /// The text as given.
     pub text: String,
@@ -52,7 +53,7 @@ impl FromStr for Place {
         for (slot, part) in nums.iter_mut().zip(&parts) {
             *slot = part
                 .parse::<f64>()
-                .map_err(|_| error(text, format!("{part:?} is not a number")))?;
+                .map_err(|_| error(text, format!("`{part}` is not a number")))?;
         }
         let [lon, lat, radius_m] = nums;
         if !(lon.is_finite() && lat.is_finite() && radius_m.is_finite()) {
@@ -63,14 +64,19 @@ impl FromStr for Place {
                 text,
                 format!(
                     "expected longitude in [-180, 180] and latitude in [-90, 90] \
-                     (LON,LAT order, degrees WGS 84), got lon {lon}, lat {lat}"
+                     (LON,LAT order, degrees WGS 84), got lon {}, lat {}",
+                    Num(lon),
+                    Num(lat)
                 ),
             ));
         }
         if !(0.0..=MAX_RADIUS_M).contains(&radius_m) {
             return Err(error(
                 text,
-                format!("radius {radius_m} m is outside [0, {MAX_RADIUS_M}]"),
+                format!(
+                    "radius {} m is outside [0, {MAX_RADIUS_M}]",
+                    Num(radius_m)
+                ),
             ));
         }
         Ok(Place { lon, lat, radius_m })
@@ -134,7 +140,7 @@ mod tests {
     fn bad_places_name_the_value() {
         for (text, needle) in [
             ("1.5", "expected LON,LAT"),
-            ("1.5,abc", "\"abc\" is not a number"),
+            ("1.5,abc", "`abc` is not a number"),
             ("42.5,181", "latitude in [-90, 90]"),
             ("1,42,-5", "radius -5 m"),
             ("1,42,nan", "finite"),

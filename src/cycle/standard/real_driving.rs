@@ -14,6 +14,7 @@
 
 use crate::cycle::grade::{ALTITUDE_SOURCE_KEY, RECORDED_ALTITUDE};
 use crate::cycle::{Cycle, CycleError, Location};
+use crate::numfmt::Num;
 
 const TRIP_34698_FILE: &str = "cycles/source/tum_trip34698_2019-10-01.csv";
 const TRIP_34698_CSV: &str = include_str!("../../../cycles/source/tum_trip34698_2019-10-01.csv");
@@ -162,7 +163,7 @@ fn append_piece(
                     column: "speed_mps",
                     value: v_first,
                     problem: "does not continue the previous piece",
-                    expected: format!("{v_end} m/s within {JOIN_TOLERANCE_KMH} km/h"),
+                    expected: format!("{} m/s within {JOIN_TOLERANCE_KMH} km/h", Num(v_end)),
                 });
             }
             (1, z_end - z_first)
