@@ -60,7 +60,9 @@ impl fmt::Display for Short {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let x = self.0;
         let rounded = if x.is_finite() {
-            format!("{x:.*e}", SHORT_SIGNIFICANT - 1).parse().unwrap_or(x)
+            format!("{x:.*e}", SHORT_SIGNIFICANT - 1)
+                .parse()
+                .unwrap_or(x)
         } else {
             x
         };

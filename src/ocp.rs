@@ -484,7 +484,7 @@ fn operating_point(
             Termination::ForwardInfeasible { stage, .. } => {
                 return Err(OcpError::NotSustained {
                     weight: lambda_n,
-                    left_at_s: (*stage < n_stages).then(|| *stage as f64 * dt),
+                    left_at_s: (*stage < n_stages).then_some(*stage as f64 * dt),
                     final_soc,
                     soc_target: battery.soc_target,
                 })

@@ -14,8 +14,8 @@
 //! time). P_aux,base is `driveline.base_aux_power_w` (0 under the paper's
 //! convention, see [`crate::vehicle::Convention`]).
 
-use crate::mission::{Mission, WheelDemand};
 use crate::maps::Coverage;
+use crate::mission::{Mission, WheelDemand};
 use crate::vehicle::{Arch, VehicleParams};
 use serde::Serialize;
 
@@ -302,7 +302,7 @@ fn map_error(
         time_s: k as f64 * mission.dt_s,
         speed: w_e,
         torque: t_e,
-        coverage,
+        coverage: Box::new(coverage),
         needed_radps: (lo, hi),
         needed_max_nm: t_hi,
     }
@@ -316,4 +316,35 @@ pub fn write_trace(trace: &[TraceRow], path: &std::path::Path) -> Result<(), csv
     }
     w.flush()?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cycle::{Cycle, GradeOptions};
+
+    #[test]
+    fn a_torque_error_reports_need_and_full_load_at_the_same_gear_and_speed() {
+        let mut p = VehicleParams::default();
+        p.engine.rated_power_w = 20e3;
+        let t: Vec<f64> = (0..=10).map(f64::from).collect();
+        let v: Vec<f64> = t.iter().map(|s| s * 1.5).collect();
+        let c = Cycle::new("m", t, v, None, None).unwrap();
+        let m = Mission::from_cycle(&c, &GradeOptions::default()).unwrap();
+        let Err(SimulateError::Torque {
+            required,
+            available,
+            speed,
+            gear,
+            scheduled_gear,
+            ..
+        }) = simulate_base(&p, &m)
+        else {
+            panic!("a 20 kW engine cannot accelerate the car at 1.5 m/s² to 54 km/h");
+        };
+        assert!(required > available, "{required} <= {available}");
+        let t_max = p.engine.max_torque(speed).unwrap();
+        assert!((available - t_max).abs() < 1e-9, "{available} vs {t_max}");
+        assert!(gear <= scheduled_gear);
+    }
 }

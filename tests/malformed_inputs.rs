@@ -149,3 +149,115 @@ fn missions_without_a_defined_saving_are_refused_by_front() {
         "{err}"
     );
 }
+
+/// Runs `front --arch <arch> --vehicle <vehicle>` on `cycle` and checks
+/// exit code 2, that stderr holds every part, and that it holds no Debug
+/// text (`Name { field: … }`).
+fn cannot_drive(vehicle: &str, cycle: PathBuf, arch: &str, parts: &[&str]) {
+    let out = h2hev()
+        .args(["front", "--arch", arch, "--vehicle"])
+        .arg(fixture(vehicle))
+        .arg(&cycle)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{vehicle}: {err}");
+    for part in parts {
+        assert!(err.contains(part), "{vehicle}: no `{part}` in {err}");
+    }
+    for debug in ["{ ", " }", "Infeasible"] {
+        assert!(
+            !err.contains(debug),
+            "{vehicle}: Debug text `{debug}` in {err}"
+        );
+    }
+}
+
+fn wltc() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("cycles/wltc_class3b.csv")
+}
+
+#[test]
+fn a_weak_engine_names_the_stage_and_its_full_load_torque() {
+    cannot_drive(
+        "full_load_torque_too_low.toml",
+        wltc(),
+        "parallel",
+        &[
+            "wltc_class3b: at t = 140 s (8.9 km/h",
+            "128 rad/s in gear 1",
+            "full-load torque there is 55.1 Nm",
+            "engine.full_load_torque_nm",
+        ],
+    );
+}
+
+#[test]
+fn a_hybrid_whose_engine_cannot_sustain_a_climb_names_the_stage_and_the_engine() {
+    cannot_drive(
+        "engine_46_kw_battery_8_ah.toml",
+        fixture("climb_8pct_90kmh.csv"),
+        "series",
+        &[
+            "climb_8pct_90kmh, series: no charge-sustaining control exists for λ_N = 0",
+            "falls below SoC_min = 0.3 at t = 689 s",
+            "most at t = 131 s (90 km/h, grade 8 %",
+            "the wheels need 45.5 kW",
+            "gives at most 46 kW at its shaft",
+            "engine.rated_power_w",
+            "battery.capacity_ah",
+        ],
+    );
+}
+
+#[test]
+fn battery_machine_and_map_limits_are_named() {
+    cannot_drive(
+        "battery_power_100_w.toml",
+        wltc(),
+        "mixed",
+        &[
+            "the mixed vehicle cannot drive the mission: at t = 18 s (23.9 km/h",
+            "within battery.power_min_w = -0.1 kW to battery.power_max_w = 0.1 kW",
+        ],
+    );
+    cannot_drive(
+        "battery_0_1_ah.toml",
+        wltc(),
+        "parallel",
+        &[
+            "rises above SoC_max = 0.9 at t = 44 s",
+            "the wheels give back",
+            "battery.capacity_ah",
+        ],
+    );
+    cannot_drive(
+        "machine_30_nm.toml",
+        wltc(),
+        "series",
+        &[
+            "at t = 12 s",
+            "only the motor drives the wheels in series mode",
+            "gives at most 30 Nm (machine.peak_torque_nm",
+        ],
+    );
+    cannot_drive(
+        "fuel_map_200_210_rads.toml",
+        wltc(),
+        "parallel",
+        &[
+            "at t = 11 s the base engine runs at 105 rad/s",
+            "fuel_map_200_210_rads.csv covers 200–210 rad/s and 0–300 Nm",
+            "the mission needs 105–373 rad/s",
+        ],
+    );
+    refused(
+        &["vehicle", "check"],
+        "fuel_map_700_800_rads.toml",
+        &[
+            "engine.fuel_map_csv",
+            "105–630 rad/s",
+            "covers 700–800 rad/s",
+        ],
+    );
+}

@@ -21,7 +21,6 @@
 //! final state lands in [a, b].
 
 use super::error::DpError;
-use crate::numfmt::Num;
 use super::forward::{self, End, ForwardPass, Pick, Termination};
 use super::grid::{StateGrid, ON_POINT_TOL};
 use super::kernel::min_over_candidates;
@@ -30,6 +29,7 @@ use super::reach;
 use super::row::{Boundary, Row};
 use super::scan::best_in_row;
 use super::solver::Solution;
+use crate::numfmt::Num;
 
 /// Bisection steps for a boundary (interval width 1 → below 1e-13).
 const BISECTIONS: usize = 44;

@@ -191,7 +191,10 @@ mod tests {
     /// on the grid 0, 0.1, …, 1 from x0.
     fn located(p: &Steps, window: (f64, f64), x0: f64) -> Infeasibility {
         let grid = StateGrid::linspace(0.0, 1.0, 11).unwrap();
-        match solve_with_final_window(p, &grid, window, x0).unwrap().termination {
+        match solve_with_final_window(p, &grid, window, x0)
+            .unwrap()
+            .termination
+        {
             Termination::InfeasibleAtStart { x0: x, located } => {
                 assert_eq!(x, x0);
                 located
@@ -243,7 +246,10 @@ mod tests {
         let p = steps(&[&[0.0, -0.1], &[0.0, -0.1]]);
         let at = located(&p, (0.8, 0.9), 0.5);
         assert_eq!(at.stage, 2);
-        assert_eq!(at.cause, InfeasibleCause::MissesFinalSet { lo: 0.8, hi: 0.9 });
+        assert_eq!(
+            at.cause,
+            InfeasibleCause::MissesFinalSet { lo: 0.8, hi: 0.9 }
+        );
         assert!(close(at.reachable, (0.3, 0.5)), "{:?}", at.reachable);
     }
 
@@ -267,7 +273,10 @@ mod tests {
         // 0.8 lies between the feasible ends 0 and 1, but next to the
         // infeasible point 0.5: only the grid stands in the way.
         let grid_bound = at([0.0, inf, 0.0]);
-        assert_eq!((grid_bound.stage, grid_bound.cause), (1, InfeasibleCause::Grid));
+        assert_eq!(
+            (grid_bound.stage, grid_bound.cause),
+            (1, InfeasibleCause::Grid)
+        );
         assert!(close(grid_bound.reachable, (0.8, 0.8)));
     }
 }

@@ -84,6 +84,8 @@ pub enum Blocker {
     BatteryPower {
         /// Least and most battery power of the controls, W.
         needed_w: (f64, f64),
+        /// The battery power of the control closest to the limits, W.
+        closest_w: f64,
         /// battery.power_min_w, battery.power_max_w.
         limits_w: (f64, f64),
     },
@@ -108,6 +110,7 @@ pub(super) fn stage(
     let blocker = match (powers.first(), powers.last()) {
         (Some(&lo), Some(&hi)) => Blocker::BatteryPower {
             needed_w: (lo, hi),
+            closest_w: closest(&powers, b.power_min_w, b.power_max_w),
             limits_w: (b.power_min_w, b.power_max_w),
         },
         _ => match (&limits.engine, arch) {
@@ -123,6 +126,17 @@ pub(super) fn stage(
         },
     };
     Explanation::Stage { limits, blocker }
+}
+
+/// The power of `powers` closest to [lo, hi] (the first of equals).
+fn closest(powers: &[f64], lo: f64, hi: f64) -> f64 {
+    let miss = |p: f64| (lo - p).max(p - hi);
+    powers
+        .iter()
+        .copied()
+        .rev()
+        .min_by(|a, b| miss(*a).total_cmp(&miss(*b)))
+        .unwrap_or(f64::NAN)
 }
 
 /// The vehicle's side of an infeasible SoC trajectory (None when the DP
@@ -326,15 +340,125 @@ impl Blocker {
                     nm(motor_nm + engine_nm)
                 )
             }
-            Blocker::BatteryPower { needed_w, limits_w } => write!(
+            Blocker::BatteryPower {
+                needed_w,
+                closest_w,
+                limits_w,
+            } => write!(
                 f,
-                "every control needs {} to {} kW from the battery, outside battery.power_min_w \
-                 = {} kW to battery.power_max_w = {} kW. Change: those limits",
+                "no control keeps the battery power within battery.power_min_w = {} kW to \
+                 battery.power_max_w = {} kW (the controls need {} to {} kW, the closest {} \
+                 kW). Change: those limits",
+                kw(limits_w.0),
+                kw(limits_w.1),
                 kw(needed_w.0),
                 kw(needed_w.1),
-                kw(limits_w.0),
-                kw(limits_w.1)
+                kw(*closest_w)
             ),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::{evaluate_arch, EvalError, Settings};
+    use super::*;
+    use crate::cycle::{Cycle, GradeOptions};
+    use crate::simulate::simulate_base;
+    use crate::vehicle::limits::EngineBound;
+
+    /// 1 Hz speeds (km/h), on the grade `grade` from second `from` on.
+    fn mission(kmh: &[f64], grade: f64, from: usize) -> Mission {
+        let t: Vec<f64> = (0..kmh.len()).map(|i| i as f64).collect();
+        let v: Vec<f64> = kmh.iter().map(|v| v / 3.6).collect();
+        let mut z = vec![100.0];
+        for (i, w) in v.windows(2).enumerate() {
+            let g = if i >= from { grade } else { 0.0 };
+            z.push(z[z.len() - 1] + 0.5 * (w[0] + w[1]) * g);
+        }
+        let c = Cycle::new("m", t, v, Some(z), None).unwrap();
+        Mission::from_cycle(&c, &GradeOptions::default()).unwrap()
+    }
+
+    fn failure(p: &VehicleParams, m: &Mission, arch: Arch) -> EvalError {
+        let base = simulate_base(p, m).unwrap();
+        match evaluate_arch(p, m, &base, arch, &Settings::standard()) {
+            Err(e) => e,
+            Ok(_) => panic!("the {arch} vehicle must fail"),
+        }
+    }
+
+    /// 0 to 60 km/h in 12 s, then 20 s at 60 km/h.
+    fn launch() -> Mission {
+        let mut v: Vec<f64> = (0..=12).map(|i| 5.0 * i as f64).collect();
+        v.extend([60.0; 20]);
+        mission(&v, 0.0, 0)
+    }
+
+    #[test]
+    fn a_weak_motor_blocks_the_series_launch() {
+        let mut p = VehicleParams::default();
+        p.machine.peak_torque_nm = 30.0;
+        let EvalError::NotDrivable { why, .. } = failure(&p, &launch(), Arch::Series) else {
+            panic!("expected a stage without a control");
+        };
+        let Explanation::Stage { limits, blocker } = *why else {
+            panic!("expected a stage explanation, got {why:?}");
+        };
+        assert_eq!(blocker, Blocker::Motor);
+        assert_eq!(limits.motor.max_nm, Some(30.0));
+        assert!(limits.motor.needed_nm > 30.0, "{limits:?}");
+        assert!(limits.wheel_power_w() > 0.0);
+    }
+
+    #[test]
+    fn battery_power_limits_block_every_control_and_are_named() {
+        let mut p = VehicleParams::default();
+        (p.battery.power_min_w, p.battery.power_max_w) = (-100.0, 100.0);
+        let EvalError::NotDrivable { why, .. } = failure(&p, &launch(), Arch::Parallel) else {
+            panic!("expected a stage without a control");
+        };
+        let Explanation::Stage { blocker, .. } = *why else {
+            panic!("expected a stage explanation, got {why:?}");
+        };
+        let Blocker::BatteryPower {
+            needed_w,
+            closest_w,
+            limits_w,
+        } = blocker
+        else {
+            panic!("expected the battery power, got {blocker:?}");
+        };
+        assert_eq!(limits_w, (-100.0, 100.0));
+        assert!(needed_w.0 <= closest_w && closest_w <= needed_w.1);
+        assert!(!(-100.0..=100.0).contains(&closest_w), "{closest_w}");
+    }
+
+    #[test]
+    fn a_climb_beyond_the_engine_drains_the_battery_at_the_named_stage() {
+        let mut p = VehicleParams::default();
+        p.engine.rated_power_w = 46e3;
+        p.battery.capacity_ah = 2.0;
+        let mut v: Vec<f64> = (0..=120).map(|i| 0.75 * i as f64).collect();
+        v.extend([90.0; 400]);
+        let m = mission(&v, 0.08, 130);
+        let EvalError::Infeasible { cause, why, .. } = failure(&p, &m, Arch::Series) else {
+            panic!("expected no charge-sustaining control");
+        };
+        assert!(
+            matches!(cause.located.cause, InfeasibleCause::BelowGrid { .. }),
+            "{cause:?}"
+        );
+        let Some(Explanation::Drained { worst, draw_w, .. }) = why.map(|w| *w) else {
+            panic!("expected a drained battery");
+        };
+        assert!(worst.time_s <= cause.time_s());
+        assert!((worst.speed_kmh - 90.0).abs() < 1.0 && (worst.grade_pct - 8.0).abs() < 0.5);
+        let engine = worst.engine.expect("the engine runs at 90 km/h");
+        let EngineBound::FullLoad { power_w, .. } = engine.bound else {
+            panic!("expected the engine's full load, got {engine:?}");
+        };
+        assert!((power_w - 46e3).abs() < 1.0, "{power_w}");
+        assert!(draw_w > 1e3, "{draw_w}");
     }
 }

@@ -116,7 +116,7 @@ pub enum SimulateError {
         /// Engine torque, Nm.
         torque: f64,
         /// What the map covers.
-        coverage: Coverage,
+        coverage: Box<Coverage>,
         /// Lowest and highest engine speed of the mission's firing stages, rad/s.
         needed_radps: (f64, f64),
         /// Highest engine torque of the mission, Nm.

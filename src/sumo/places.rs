@@ -73,10 +73,7 @@ impl FromStr for Place {
         if !(0.0..=MAX_RADIUS_M).contains(&radius_m) {
             return Err(error(
                 text,
-                format!(
-                    "radius {} m is outside [0, {MAX_RADIUS_M}]",
-                    Num(radius_m)
-                ),
+                format!("radius {} m is outside [0, {MAX_RADIUS_M}]", Num(radius_m)),
             ));
         }
         Ok(Place { lon, lat, radius_m })

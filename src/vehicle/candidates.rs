@@ -189,7 +189,11 @@ pub fn unlimited_powers(
 ) -> Vec<f64> {
     let demand = mission.wheel_demand(&params.road, params.masses.of(arch));
     let b = Builder { p: params, grid };
-    let cands = b.stage(arch, &StageDemand::of(mission, &demand, k), &Genset::table(params, grid));
+    let cands = b.stage(
+        arch,
+        &StageDemand::of(mission, &demand, k),
+        &Genset::table(params, grid),
+    );
     let mut powers: Vec<f64> = cands.iter().map(|c| c.p).collect();
     powers.sort_by(f64::total_cmp);
     powers

@@ -96,8 +96,12 @@ impl StageLimits {
     pub fn at(params: &VehicleParams, arch: Arch, mission: &Mission, k: usize) -> Self {
         let st = mission.stages[k];
         let road = &params.road;
-        let t_req = road.traction_force(params.masses.of(arch), st.speed_mps, st.accel_mps2, st.grade)
-            * road.wheel_radius_m;
+        let t_req = road.traction_force(
+            params.masses.of(arch),
+            st.speed_mps,
+            st.accel_mps2,
+            st.grade,
+        ) * road.wheel_radius_m;
         let w_w = st.speed_mps / road.wheel_radius_m;
         let d = &params.driveline;
         let w_m = w_w * d.motor_total_ratio();
@@ -144,11 +148,18 @@ fn engine_limit(params: &VehicleParams, arch: Arch, v: f64, w_w: f64) -> EngineL
             let eff = d.gearbox_total_efficiency();
             (EnginePath::Gear(gear + 1), w_e, w_w * ratio * eff / w_e)
         }
-        Arch::Mixed if params.engine.max_torque(w_w * d.mixed_total_ratio()).is_some() => (
-            EnginePath::Clutch,
-            w_w * d.mixed_total_ratio(),
-            d.mixed_total_efficiency(),
-        ),
+        Arch::Mixed
+            if params
+                .engine
+                .max_torque(w_w * d.mixed_total_ratio())
+                .is_some() =>
+        {
+            (
+                EnginePath::Clutch,
+                w_w * d.mixed_total_ratio(),
+                d.mixed_total_efficiency(),
+            )
+        }
         Arch::Mixed | Arch::Series => return genset_limit(params),
     };
     EngineLimit {
@@ -171,9 +182,7 @@ fn bound_at(params: &VehicleParams, w_e: f64, scale: f64) -> EngineBound {
     let missing = e.maps_missing(w_e, t_max);
     let torque = match missing.first() {
         None => t_max,
-        Some(c) if (c.speed_radps.0..=c.speed_radps.1).contains(&w_e) => {
-            c.torque_nm.1.min(t_max)
-        }
+        Some(c) if (c.speed_radps.0..=c.speed_radps.1).contains(&w_e) => c.torque_nm.1.min(t_max),
         Some(c) => return EngineBound::Map(c.clone()),
     };
     EngineBound::FullLoad {
@@ -192,10 +201,7 @@ fn genset_limit(params: &VehicleParams) -> EngineLimit {
         })
         .map(|w| (w, bound_at(params, w, 1.0)))
         .max_by(|a, b| power(&a.1).total_cmp(&power(&b.1)));
-    let (w, bound) = best.unwrap_or((
-        e.speed_min_radps,
-        bound_at(params, e.speed_min_radps, 1.0),
-    ));
+    let (w, bound) = best.unwrap_or((e.speed_min_radps, bound_at(params, e.speed_min_radps, 1.0)));
     EngineLimit {
         path: EnginePath::Genset,
         speed_radps: w,
@@ -242,7 +248,12 @@ impl fmt::Display for StageLimits {
                 Short(-t)
             )
         } else {
-            write!(f, "the wheels need {} kW ({} Nm at {w} rad/s)", Short(p), Short(t))
+            write!(
+                f,
+                "the wheels need {} kW ({} Nm at {w} rad/s)",
+                Short(p),
+                Short(t)
+            )
         }
     }
 }
