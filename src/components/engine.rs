@@ -1,9 +1,9 @@
 //! Hydrogen combustion engine (MODEL.md §4): full load, friction, Willans
 //! efficiency, air/fuel ratio λ, H2 consumption and engine-out NOx.
 
-use super::engine_checks::{read_fuel_map, read_nox_map};
+use super::engine_checks::{check_map_speeds, read_fuel_map, read_nox_map};
 use super::{EngineSpec, ParamError};
-use crate::maps::{Extrapolate, Map1d, Map2d, MapError};
+use crate::maps::{Coverage, Extrapolate, Map1d, Map2d, MapError};
 use std::path::{Path, PathBuf};
 
 /// An engine ready to evaluate: a validated [`EngineSpec`] with its curves
@@ -55,11 +55,19 @@ impl Engine {
             spec.iso_torque_nm.clone(),
             Extrapolate::Clamp,
         )?;
-        let read = |path: &Option<PathBuf>, reader: fn(&Path) -> Result<Map2d, EngineError>| {
-            path.as_ref().map(|p| reader(&base_dir.join(p))).transpose()
-        };
-        let fuel_map = read(&spec.fuel_map_csv, read_fuel_map)?;
-        let nox_map = read(&spec.nox_map_csv, read_nox_map)?;
+        let speeds = (spec.speed_min_radps, spec.speed_max_radps);
+        let read =
+            |key: &str, path: &Option<PathBuf>, reader: fn(&Path) -> Result<Map2d, EngineError>| {
+                path.as_ref()
+                    .map(|p| {
+                        let map = reader(&base_dir.join(p))?;
+                        check_map_speeds(key, p, &map, speeds)?;
+                        Ok::<_, EngineError>(map)
+                    })
+                    .transpose()
+            };
+        let fuel_map = read("engine.fuel_map_csv", &spec.fuel_map_csv, read_fuel_map)?;
+        let nox_map = read("engine.nox_map_csv", &spec.nox_map_csv, read_nox_map)?;
         Ok(Self {
             spec,
             full_load,
@@ -198,6 +206,17 @@ impl Engine {
     pub fn efficiency(&self, speed: f64, torque: f64) -> Option<f64> {
         let h2 = self.h2_rate_gps(speed, torque)?;
         (h2 > 0.0).then(|| speed * torque / (h2 * 1e-3 * self.spec.lower_heating_value_jpkg))
+    }
+
+    /// The measured maps (fuel first) whose grid does not hold (ω, T), as
+    /// the rectangles they cover; empty for the analytic laws.
+    pub fn maps_missing(&self, speed: f64, torque: f64) -> Vec<Coverage> {
+        [&self.fuel_map, &self.nox_map]
+            .into_iter()
+            .flatten()
+            .filter(|m| m.eval(speed, torque).is_none())
+            .map(Map2d::coverage)
+            .collect()
     }
 
     /// Both rates (H2 g/s, NOx g/s) at a feasible operating point, else `None`

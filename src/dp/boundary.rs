@@ -25,9 +25,11 @@ use super::forward::{self, End, ForwardPass, Pick, Termination};
 use super::grid::{StateGrid, ON_POINT_TOL};
 use super::kernel::min_over_candidates;
 use super::problem::{Problem, Stage, Transition};
+use super::reach;
 use super::row::{Boundary, Row};
 use super::scan::best_in_row;
 use super::solver::Solution;
+use crate::numfmt::Num;
 
 /// Bisection steps for a boundary (interval width 1 → below 1e-13).
 const BISECTIONS: usize = 44;
@@ -244,7 +246,8 @@ pub(super) fn check_window_inputs(
     if !(window.0.is_finite() && window.1.is_finite() && window.0 <= window.1) {
         return Err(DpError::InvalidProblem(format!(
             "final-state window [{}, {}] must be finite with lower end ≤ upper end",
-            window.0, window.1
+            Num(window.0),
+            Num(window.1)
         )));
     }
     Ok(())
@@ -263,9 +266,11 @@ pub(super) fn finish<P: Problem>(
     let (forward, termination) = if j0.is_finite() {
         forward(problem, grid, values, bounds, x0)
     } else {
+        let last = bounds[problem.num_stages()];
+        let located = reach::locate(problem, grid, x0, Some((last.lo, last.hi)));
         (
             ForwardPass::start_only(x0),
-            Termination::InfeasibleAtStart { x0 },
+            Termination::InfeasibleAtStart { x0, located },
         )
     };
     Solution {
