@@ -263,4 +263,9 @@ fn analyse_two_cities_numbers_files_determinism_and_errors() {
         .assert()
         .failure()
         .stderr(contains("cyc-flat: no manifest.json"));
+    std::fs::remove_file(f.root.join("flat").join("missions.csv")).unwrap();
+    analyse(&f, "an7", &["--cycles", "moved", "--no-fronts"])
+        .code(2)
+        .stderr(contains("flat is unfinished"))
+        .stderr(contains("--resume"));
 }

@@ -5,10 +5,11 @@ use super::features::Feature;
 use super::figures::{BoxGroup, CityFronts, FrontCloud, KpiBoxes, KpiVsFeature, ScatterGroup};
 use super::fronts::{median_front, read_fronts, NormFront};
 use super::regression::{fit, pearson};
-use super::stats::{Kpi, KpiStats, Regression, POOLED};
+use super::stats::{KpiStats, Regression, POOLED};
 use super::studies::Study;
 use super::AnalyseError;
 use crate::report::figure::{write_svg_and_png, Figure};
+use crate::study::KpiColumn;
 use crate::vehicle::Arch;
 use std::path::Path;
 
@@ -41,15 +42,15 @@ pub fn draw_all(
     remove_old_figures(&dir)?;
     let mut written = Vec::new();
     let archs = all_archs(studies);
-    for kpi in Kpi::ALL {
+    for kpi in KpiColumn::ALL {
         let boxes = kpi_boxes(studies, stats, kpi);
-        emit(&dir, &format!("kpi_{}", kpi.key()), &boxes, &mut written)?;
+        emit(&dir, &format!("kpi_{}", kpi.column()), &boxes, &mut written)?;
         for &arch in &archs {
             let Some(feature) = top_feature(regressions, studies, arch, kpi) else {
                 continue;
             };
             let fig = kpi_vs_feature(studies, arch, kpi, feature);
-            let name = format!("{}_vs_{}_{arch}", kpi.key(), feature.key());
+            let name = format!("{}_vs_{}_{arch}", kpi.column(), feature.key());
             emit(&dir, &name, &fig, &mut written)?;
         }
     }
@@ -98,7 +99,7 @@ pub fn top_feature(
     regressions: &[Regression],
     studies: &[Study],
     arch: Arch,
-    kpi: Kpi,
+    kpi: KpiColumn,
 ) -> Option<Feature> {
     let scope = match studies {
         [one] => one.label.as_str(),
@@ -114,7 +115,7 @@ fn pct(x: f64) -> f64 {
     x * 100.0
 }
 
-fn kpi_boxes(studies: &[Study], stats: &[KpiStats], kpi: Kpi) -> KpiBoxes {
+fn kpi_boxes(studies: &[Study], stats: &[KpiStats], kpi: KpiColumn) -> KpiBoxes {
     let several_archs = all_archs(studies).len() > 1;
     let mut groups = Vec::new();
     for (i, s) in studies.iter().enumerate() {
@@ -146,7 +147,7 @@ fn kpi_boxes(studies: &[Study], stats: &[KpiStats], kpi: Kpi) -> KpiBoxes {
     }
 }
 
-fn kpi_vs_feature(studies: &[Study], arch: Arch, kpi: Kpi, feature: Feature) -> KpiVsFeature {
+fn kpi_vs_feature(studies: &[Study], arch: Arch, kpi: KpiColumn, feature: Feature) -> KpiVsFeature {
     let groups = studies
         .iter()
         .enumerate()

@@ -3,7 +3,7 @@
 //! which mission features explain it.
 //!
 //! For one or more study folders (one per city or name) and every
-//! architecture and KPI ([`stats::Kpi`]): the distribution with a seeded
+//! architecture and KPI ([`crate::study::KpiColumn`]): the distribution with a seeded
 //! percentile-bootstrap interval of the mean ([`bootstrap`]), the missions
 //! n = ⌈(1.96·s/h)²⌉ that an interval of half-width h needs, and a
 //! least-squares regression on the mission features ([`features`],
@@ -57,6 +57,14 @@ pub enum AnalyseError {
     NotAStudy {
         /// The folder.
         path: String,
+    },
+    /// The study has not finished.
+    #[error("{path} is unfinished: {why}; finish it (h2hev study --resume) before analysing it")]
+    Unfinished {
+        /// The folder.
+        path: String,
+        /// What is missing.
+        why: String,
     },
     /// A study without rows.
     #[error("{path}: no rows; the study has no evaluated mission")]

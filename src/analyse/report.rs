@@ -12,11 +12,12 @@
 use super::bootstrap::Z_95;
 use super::charts::draw_all;
 use super::features::Feature;
-use super::stats::{groups, kpi_stats, regressions, Kpi, KpiStats, Regression};
+use super::stats::{groups, kpi_stats, regressions, KpiStats, Regression};
 use super::studies::Study;
 use super::{AnalyseConfig, AnalyseError};
 use crate::fsutil::write_atomic;
 use crate::report::tables::{pct, Cell, Column, Format, Table};
+use crate::study::KpiColumn;
 use crate::vehicle::Arch;
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -424,7 +425,7 @@ fn stats_csv(a: &Analysis) -> String {
     csv_text(a.kpi_stats.iter().map(|k| StatsCsv {
         scope: &k.scope,
         arch: k.arch,
-        kpi: k.kpi.key(),
+        kpi: k.kpi.column(),
         n: k.summary.n,
         mean: k.summary.mean,
         mean_ci_lo: k.mean_ci_lo,
@@ -471,7 +472,7 @@ fn regression_csv(regs: &[Regression]) -> String {
         let base = |note: &'static str| RegressionCsv {
             scope: &r.scope,
             arch: r.arch,
-            kpi: r.kpi.key(),
+            kpi: r.kpi.column(),
             n: r.n,
             r2: r.r2,
             adj_r2: r.adj_r2,
@@ -551,10 +552,10 @@ fn features_csv(studies: &[Study]) -> String {
                 arch: r.key.arch,
             };
             let k = KpiColumns {
-                dh2_add: Kpi::Dh2Add.of(&r.kpis),
-                dh2: Kpi::Dh2.of(&r.kpis),
-                f_x: Kpi::FX.of(&r.kpis),
-                equal_nox_h2_saving: Kpi::EqualNoxH2Saving.of(&r.kpis),
+                dh2_add: KpiColumn::Dh2Add.of(&r.kpis),
+                dh2: KpiColumn::Dh2.of(&r.kpis),
+                f_x: KpiColumn::FX.of(&r.kpis),
+                equal_nox_h2_saving: KpiColumn::EqualNoxSaving.of(&r.kpis),
             };
             (key, f, k)
         })

@@ -7,64 +7,14 @@ use super::bootstrap::{mean_interval, needed_missions, BootstrapSettings};
 use super::features::{Feature, MissionFeatures};
 use super::regression::{bootstrap_standardised, fit, is_constant, pearson};
 use super::studies::Study;
-use crate::kpi::Kpis;
 use crate::report::tables::{summarize, Summary};
-use crate::study::StudyRow;
+use crate::study::{KpiColumn, StudyRow};
 use crate::vehicle::Arch;
 use rayon::prelude::*;
 use serde::Serialize;
 
 /// The scope of the rows over every city.
 pub const POOLED: &str = "pooled";
-
-/// A KPI of the study rows (MODEL.md §8, `crate::kpi`), a fraction.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Kpi {
-    /// ΔH2_add = 1 − H2(S★)/H2(S▲).
-    Dh2Add,
-    /// ΔH2 = 1 − H2(S▲)/H2₀.
-    Dh2,
-    /// f_x = 1 − NOx(S■)/NOx₀.
-    FX,
-    /// 1 − H2(S⁻⁻)/H2₀, the H2 saving at the base vehicle's NOx.
-    EqualNoxH2Saving,
-}
-
-impl Kpi {
-    /// Every KPI, in table order.
-    pub const ALL: [Kpi; 4] = [Kpi::Dh2Add, Kpi::Dh2, Kpi::FX, Kpi::EqualNoxH2Saving];
-
-    /// Machine name (the column of the rows).
-    pub fn key(self) -> &'static str {
-        match self {
-            Kpi::Dh2Add => "dh2_add",
-            Kpi::Dh2 => "dh2",
-            Kpi::FX => "f_x",
-            Kpi::EqualNoxH2Saving => "equal_nox_h2_saving",
-        }
-    }
-
-    /// Display name.
-    pub fn label(self) -> &'static str {
-        match self {
-            Kpi::Dh2Add => "ΔH2_add",
-            Kpi::Dh2 => "ΔH2",
-            Kpi::FX => "f_x",
-            Kpi::EqualNoxH2Saving => "H2 saving at NOx₀",
-        }
-    }
-
-    /// The value of a row's KPIs.
-    pub fn of(self, k: &Kpis) -> f64 {
-        match self {
-            Kpi::Dh2Add => k.dh2_add,
-            Kpi::Dh2 => k.dh2,
-            Kpi::FX => k.f_x,
-            Kpi::EqualNoxH2Saving => k.equal_nox_h2_saving,
-        }
-    }
-}
 
 /// The distribution of one KPI in one (scope, arch) group; fractions.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -74,7 +24,7 @@ pub struct KpiStats {
     /// Architecture.
     pub arch: Arch,
     /// KPI.
-    pub kpi: Kpi,
+    pub kpi: KpiColumn,
     /// n, mean, std and percentiles.
     #[serde(flatten)]
     pub summary: SummaryOut,
@@ -167,15 +117,15 @@ pub fn groups(studies: &[Study]) -> Vec<Group<'_>> {
 /// The KPI statistics of every group; `half_width` is the interval
 /// half-width (a fraction) the needed mission count is computed for.
 pub fn kpi_stats(groups: &[Group], s: &BootstrapSettings, half_width: f64) -> Vec<KpiStats> {
-    let jobs: Vec<(&Group, Kpi)> = groups
+    let jobs: Vec<(&Group, KpiColumn)> = groups
         .iter()
-        .flat_map(|g| Kpi::ALL.into_iter().map(move |k| (g, k)))
+        .flat_map(|g| KpiColumn::ALL.into_iter().map(move |k| (g, k)))
         .collect();
     jobs.par_iter()
         .map(|(g, kpi)| {
             let values: Vec<f64> = g.rows.iter().map(|r| kpi.of(&r.kpis)).collect();
             let summary = summarize(&values);
-            let name = format!("mean/{}/{}/{}", g.scope, g.arch, kpi.key());
+            let name = format!("mean/{}/{}/{}", g.scope, g.arch, kpi.column());
             let (lo, hi) = mean_interval(&values, &name, s);
             let reach = g.rows.iter().filter(|r| r.kpis.s_tri_reachable).count();
             KpiStats {
@@ -230,7 +180,7 @@ pub struct Regression {
     /// Architecture.
     pub arch: Arch,
     /// KPI.
-    pub kpi: Kpi,
+    pub kpi: KpiColumn,
     /// Missions.
     pub n: usize,
     /// R² (None when not fitted).
@@ -256,7 +206,7 @@ impl Regression {
     }
 }
 
-fn regress(g: &Group, kpi: Kpi, s: &BootstrapSettings) -> Regression {
+fn regress(g: &Group, kpi: KpiColumn, s: &BootstrapSettings) -> Regression {
     let y: Vec<f64> = g.rows.iter().map(|r| kpi.of(&r.kpis)).collect();
     let all: Vec<(Feature, Vec<f64>)> = Feature::ALL
         .iter()
@@ -285,7 +235,7 @@ fn regress(g: &Group, kpi: Kpi, s: &BootstrapSettings) -> Regression {
             return out;
         }
     };
-    let name = format!("beta/{}/{}/{}", g.scope, g.arch, kpi.key());
+    let name = format!("beta/{}/{}/{}", g.scope, g.arch, kpi.column());
     let dof = (y.len() - cols.len() - 1) as f64;
     let (ci, n_used) = bootstrap_standardised(&cols, &names, &y, &name, s);
     let mut terms: Vec<Term> = used
@@ -320,9 +270,9 @@ fn regress(g: &Group, kpi: Kpi, s: &BootstrapSettings) -> Regression {
 
 /// The regressions of every KPI in every group.
 pub fn regressions(groups: &[Group], s: &BootstrapSettings) -> Vec<Regression> {
-    let jobs: Vec<(&Group, Kpi)> = groups
+    let jobs: Vec<(&Group, KpiColumn)> = groups
         .iter()
-        .flat_map(|g| Kpi::ALL.into_iter().map(move |k| (g, k)))
+        .flat_map(|g| KpiColumn::ALL.into_iter().map(move |k| (g, k)))
         .collect();
     jobs.par_iter().map(|(g, k)| regress(g, *k, s)).collect()
 }

@@ -3,7 +3,7 @@
 
 use super::features::{braking_share, mission_of, MissionFeatures};
 use super::AnalyseError;
-use crate::study::{read_rows, Manifest, StudyDir, StudyRow};
+use crate::study::{read_result_set, Manifest, StudyDir, StudyRow};
 use crate::vehicle::{Arch, VehicleSpec};
 use rayon::prelude::*;
 use std::collections::BTreeMap;
@@ -130,14 +130,36 @@ pub fn read_study(src: &StudySource, cycle_dirs: &[PathBuf]) -> Result<Study, An
             path: src.dir.display().to_string(),
         });
     }
-    let manifest = Manifest::read(&manifest_path)?;
+    // The study's rows as `h2hev table` reads them: an unfinished study
+    // (still running, or stopped) is refused.
+    let set = read_result_set(&src.dir)?;
+    if let Some(why) = set.unfinished {
+        return Err(AnalyseError::Unfinished {
+            path: src.dir.display().to_string(),
+            why,
+        });
+    }
+    let manifest = set.manifest.ok_or_else(|| AnalyseError::NotAStudy {
+        path: src.dir.display().to_string(),
+    })?;
     // Only the road load and the masses are needed: the spec, not the model.
     let params: VehicleSpec =
         serde_json::from_value(manifest.params.clone()).map_err(|e| AnalyseError::Corrupt {
             path: manifest_path.display().to_string(),
             reason: format!("params: {e}"),
         })?;
-    let rows = read_rows(&dir.missions())?;
+    if let Some(t) = set.rows.iter().find(|t| !t.absent.columns().is_empty()) {
+        let cols: Vec<&str> = t.absent.columns().iter().map(|k| k.column()).collect();
+        return Err(AnalyseError::Corrupt {
+            path: set.source.clone(),
+            reason: format!(
+                "mission `{}` has no value in {}; every KPI is needed",
+                t.row.key.mission_id,
+                cols.join(", ")
+            ),
+        });
+    }
+    let rows: Vec<StudyRow> = set.rows.into_iter().map(|t| t.row).collect();
     if rows.is_empty() {
         return Err(AnalyseError::NoRows {
             path: dir.missions().display().to_string(),
