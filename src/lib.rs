@@ -20,6 +20,7 @@ pub mod numfmt;
 pub mod ocp;
 pub mod paper;
 pub mod pareto;
+pub mod realism;
 pub mod report;
 pub mod simulate;
 pub mod study;

@@ -7,11 +7,11 @@
 //! samples. With this choice Σ v̄_k·Δt is the trapezoidal distance of the
 //! cycle and Σ e_m·m·a_k·v̄_k·Δt is exactly the change of kinetic energy.
 //!
-//! [`rde`] checks the trip rules of RDE tests on a cycle; [`realism`] gives the
-//! kinematic statistics of sets of cycles for comparing them with recorded drives.
+//! [`rde`] checks the trip rules of RDE tests on a cycle; [`crate::realism`]
+//! gives the kinematic statistics of sets of cycles for comparing them with
+//! recorded drives.
 
 pub mod rde;
-pub mod realism;
 
 use crate::components::Road;
 use crate::cycle::{count_stops, STANDSTILL_MPS};

@@ -230,7 +230,7 @@ fn mission_rde_flag_prints_the_rules_and_adds_them_to_json() {
 
 /// A folder set of two copies of v = 0, 2, 4, 4, 2, 0 m/s (RPA 8/12 m/s²,
 /// (v·a⁺)_95 = 4 m²/s³, idle 1/3, 83.3333 stops/km; see
-/// `mission::realism` tests) and the recorded real drive as the reference.
+/// `realism` tests) and the recorded real drive as the reference.
 #[test]
 fn cycles_compare_prints_and_writes_the_statistics_of_each_set() {
     let dir = tempfile::tempdir().unwrap();

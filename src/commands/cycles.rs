@@ -3,7 +3,7 @@
 use crate::cli::{CompareArgs, CyclesCommand, GenerateArgs};
 use anyhow::{Context, Result};
 use h2hev::cycle::standard::write_standard_cycles;
-use h2hev::mission::realism::Comparison;
+use h2hev::realism::Comparison;
 use std::process::ExitCode;
 
 pub fn run(c: CyclesCommand) -> Result<ExitCode> {

@@ -19,7 +19,7 @@
 //! so that sets with different shares of fast driving compare on their urban
 //! driving alone.
 
-use super::super::rde::URBAN_MAX_KMH;
+use crate::mission::rde::URBAN_MAX_KMH;
 
 /// Width of a speed cell, km/h.
 pub const SPEED_STEP_KMH: f64 = 10.0;

@@ -31,14 +31,14 @@
 //! - the SAFD and the distances between two sets' SAFDs ([`safd`]).
 //!
 //! RDE applies the dynamics rules to one trip; pooled over a set they describe
-//! the set's driving as one long trip. [`super::Features::rpa_mps2`] is the
+//! the set's driving as one long trip. [`crate::mission::Features::rpa_mps2`] is the
 //! RPA of one mission on its 1 s stages without the 0.1 m/s² threshold.
 
 pub mod report;
 pub mod safd;
 
-use super::rde::speed_class;
 use crate::cycle::{count_stops, Cycle, CycleError, INDEX_FILE, STANDSTILL_MPS};
+use crate::mission::rde::speed_class;
 use crate::study::read_index;
 use safd::{Safd, SafdDistance};
 use std::path::Path;
