@@ -115,7 +115,7 @@ fn too_steep_a_climb_is_an_error_naming_time_and_torque() {
         .unwrap_err()
         .to_string();
     assert!(
-        e.contains("t = 0 s") && e.contains("Nm") && e.contains("full load"),
+        e.contains("t = 0 s") && e.contains("Nm") && e.contains("full-load torque"),
         "{e}"
     );
 }
