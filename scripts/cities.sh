@@ -45,15 +45,8 @@ cities=(monaco andorra bayreuth berlin)
 declare -A demand=([monaco]=1 [andorra]=0.05 [bayreuth]=0.2 [berlin]=1)
 driver=(--car-following eidm --accel 1.2 --decel 2.5 --tau 1.5)
 
-timings=()
-t_step=$(date +%s.%N)
-t_start=$t_step
-step() { printf '\n==> %s\n' "$*" >&2; }
-done_step() {
-    local now; now=$(date +%s.%N)
-    timings+=("$(printf '%-34s %7.1f s' "$1" "$(echo "$now - $t_step" | bc)")")
-    t_step=$now
-}
+# shellcheck source=scripts/steps.sh
+source scripts/steps.sh
 
 step "Python environment and build"
 bash scripts/setup.sh
@@ -98,11 +91,8 @@ for city in "${cities[@]}"; do sets+=("$OUT/$city/cycles"); done
     "${sets[@]}" --out "$OUT/realism.csv" > "$OUT/realism.txt"
 done_step "compare"
 
-total=$(echo "$(date +%s.%N) - $t_start" | bc)
-{
-    printf '%s\n' "${timings[@]}"
-    printf '%-34s %7.1f s\n' "total" "$total"
-} > "$OUT/timing.txt"
+total=$(total_s)
+timing_report > "$OUT/timing.txt"
 
 {
     echo "# The study across cities"

@@ -40,15 +40,8 @@ THREADS="${THREADS:-0}"
 out="results/monaco-200"
 bin="target/release/h2hev"
 
-timings=()
-t_start=$(date +%s.%N)
-t_step=$t_start
-step() { printf '\n==> %s\n' "$*" >&2; }
-done_step() {
-    local now; now=$(date +%s.%N)
-    timings+=("$(printf '%-34s %7.1f s' "$1" "$(echo "$now - $t_step" | bc)")")
-    t_step=$now
-}
+# shellcheck source=scripts/steps.sh
+source scripts/steps.sh
 
 step "Python environment with the pinned SUMO (scripts/setup.sh)"
 bash scripts/setup.sh
@@ -93,11 +86,9 @@ step "the paper's study (h2hev paper)"
 "$bin" paper --out results/paper --before results/paper-landed
 done_step "paper"
 
-total=$(echo "$(date +%s.%N) - $t_start" | bc)
 {
     echo "scripts/run.sh on $(nproc) cores, $(date -u +%Y-%m-%dT%H:%M:%SZ)"
-    printf '%s\n' "${timings[@]}"
-    printf '%-34s %7.1f s\n' "total" "$total"
+    timing_report
 } | tee "$out/timing.txt" >&2
 
 step "statistics of the $MISSIONS-mission study"

@@ -176,12 +176,16 @@ fn stage(
     };
     let (gear, w_in, w_e, t_in, t_e) = (op.gear, op.w_in, op.w_e, op.t_in, op.t_e);
     let e = &p.engine;
-    if let Some(map) = e.maps_missing(w_e, t_e).into_iter().next() {
-        return Err(map_error(p, mission, demand, k, p_alt, (w_e, t_e), map));
-    }
-    // Speed and full load are checked and the maps cover the point, so
-    // `operate` gives rates; were it not to, the check below refuses NaN.
-    let (h2, nox) = e.operate(w_e, t_e).unwrap_or((f64::NAN, f64::NAN));
+    // Speed and full load are checked, so only a measured map can refuse the
+    // point (named by `map_error`); were it otherwise, the check below
+    // refuses the NaN.
+    let (h2, nox) = match e.operate(w_e, t_e) {
+        Some(rates) => rates,
+        None => match e.maps_missing(w_e, t_e).into_iter().next() {
+            Some(map) => return Err(map_error(p, mission, demand, k, p_alt, (w_e, t_e), map)),
+            None => (f64::NAN, f64::NAN),
+        },
+    };
     if !(physical(h2) && physical(nox)) {
         return Err(SimulateError::Unphysical {
             mission: mission.name.clone(),

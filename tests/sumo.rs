@@ -39,6 +39,16 @@ fn out_dir(name: &str) -> PathBuf {
     dir
 }
 
+/// Runs `h2hev cycles generate --network NETWORK ARGS --out OUT`.
+fn generate_on(network: &str, args: &[&str], out: &Path) -> assert_cmd::assert::Assert {
+    h2hev()
+        .args(["cycles", "generate", "--network", network])
+        .args(args)
+        .arg("--out")
+        .arg(out)
+        .assert()
+}
+
 /// Runs `h2hev cycles generate` on Monaco into `out_dir(name)`.
 fn generate(name: &str, seed: u64) -> PathBuf {
     let out = out_dir(name);
@@ -376,16 +386,18 @@ fn a_new_set_never_mixes_with_an_older_one() {
         std::fs::copy(&p, out.join(p.file_name().unwrap())).unwrap();
     }
     std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    let missions = MISSIONS.to_string();
     let run = |force: bool| {
-        let mut cmd = h2hev();
-        cmd.args(["cycles", "generate", "--network", "monaco"])
-            .args(["--duration", DURATION, "--missions", &MISSIONS.to_string()])
-            .args(["--seed", "2", "--out"])
-            .arg(&out);
-        if force {
-            cmd.arg("--force");
-        }
-        cmd.assert()
+        let args = [
+            "--duration",
+            DURATION,
+            "--missions",
+            &missions,
+            "--seed",
+            "2",
+        ];
+        let force: &[&str] = if force { &["--force"] } else { &[] };
+        generate_on("monaco", &[&args[..], force].concat(), &out)
     };
     run(false)
         .code(2)
@@ -416,12 +428,8 @@ fn a_new_set_never_mixes_with_an_older_one() {
 #[test]
 fn bayreuth_missions_carry_the_dem_heights_of_both_tiles() {
     let out = out_dir("bayreuth");
-    h2hev()
-        .args(["cycles", "generate", "--network", "bayreuth"])
-        .args(["--missions", "2", "--seed", "3", "--demand", "0.05"])
-        .arg("--out")
-        .arg(&out)
-        .assert()
+    let args = ["--missions", "2", "--seed", "3", "--demand", "0.05"];
+    generate_on("bayreuth", &args, &out)
         .success()
         .stdout(contains("2 missions written").and(contains("terrain:").not()));
     let paths = cycle_paths(&out);
@@ -446,12 +454,8 @@ fn bayreuth_missions_carry_the_dem_heights_of_both_tiles() {
 #[test]
 fn berlin_missions_are_flat_and_labelled_as_the_flat_reference() {
     let out = out_dir("berlin-flat");
-    h2hev()
-        .args(["cycles", "generate", "--network", "berlin"])
-        .args(["--missions", "1", "--seed", "1", "--duration", "3000"])
-        .arg("--out")
-        .arg(&out)
-        .assert()
+    let args = ["--missions", "1", "--seed", "1", "--duration", "3000"];
+    generate_on("berlin", &args, &out)
         .success()
         .stdout(contains("terrain: flat reference"));
     for p in cycle_paths(&out) {
@@ -470,27 +474,22 @@ fn berlin_missions_are_flat_and_labelled_as_the_flat_reference() {
 #[test]
 fn car_following_option_changes_only_the_driving() {
     let out = out_dir("krauss-a1.5");
-    h2hev()
-        .args([
-            "cycles",
-            "generate",
-            "--network",
-            "monaco",
-            "--duration",
-            DURATION,
-        ])
-        .args(["--missions", &MISSIONS.to_string(), "--seed", "1"])
-        .args([
-            "--car-following",
-            "krauss",
-            "--sigma",
-            "0.2",
-            "--accel",
-            "1.5",
-        ])
-        .arg("--out")
-        .arg(&out)
-        .assert()
+    let missions = MISSIONS.to_string();
+    let args = [
+        "--duration",
+        DURATION,
+        "--missions",
+        &missions,
+        "--seed",
+        "1",
+        "--car-following",
+        "krauss",
+        "--sigma",
+        "0.2",
+        "--accel",
+        "1.5",
+    ];
+    generate_on("monaco", &args, &out)
         .success()
         .stdout(contains(
             "driver: carFollowModel=Krauss sigma=0.2 accel=1.5",
@@ -525,12 +524,8 @@ fn car_following_option_changes_only_the_driving() {
 
 #[test]
 fn out_of_range_driver_value_is_refused_before_simulating() {
-    h2hev()
-        .args(["cycles", "generate", "--network", "monaco"])
-        .args(["--missions", "1", "--seed", "1", "--decel", "12"])
-        .arg("--out")
-        .arg(out_dir("decel-12"))
-        .assert()
+    let args = ["--missions", "1", "--seed", "1", "--decel", "12"];
+    generate_on("monaco", &args, &out_dir("decel-12"))
         .failure()
         .stderr(contains("--decel 12").and(contains("(0, 9] m/s²")));
 }

@@ -11,7 +11,7 @@
 use super::fronts::MedianFront;
 use crate::report::figure::Figure;
 use crate::report::plots::{
-    draw_legend, fmt_tick, house_chart, house_mesh, lin_range, log_range, DrawResult,
+    draw_legend, fmt_tick, front_axes, house_chart, house_mesh, lin_range, DrawResult,
 };
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -255,20 +255,11 @@ impl Figure for FrontCloud {
     where
         DB::ErrorType: 'static,
     {
-        let all = || self.cities.iter().flat_map(|c| c.fronts.iter().flatten());
-        let (x0, x1) = log_range(all().map(|p| p.0), &[0.1, 1.0]);
-        let (y0, y1) = lin_range(all().map(|p| p.1), &[1.0], 0.04);
-        let mut chart = house_chart(root, (&self.title, 22), 75, (x0..x1).log_scale(), y0..y1)?;
-        house_mesh(
-            chart
-                .configure_mesh()
-                .x_desc("NOx / NOx₀ (–, log scale)")
-                .y_desc("H2 / H2₀ (–)")
-                .x_label_formatter(&|x| fmt_tick(*x))
-                .y_label_formatter(&|y| format!("{y:.2}")),
-            0.12,
-        )
-        .draw()?;
+        let all = self
+            .cities
+            .iter()
+            .flat_map(|c| c.fronts.iter().flatten().copied());
+        let (mut chart, (y0, y1)) = front_axes(root, (&self.title, 22), all, 0.04)?;
         for CityFronts {
             label,
             color,

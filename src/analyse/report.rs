@@ -157,20 +157,6 @@ fn put(out: &Path, name: &str, text: &str) -> Result<(), AnalyseError> {
     })
 }
 
-fn column(md: &str, csv: &str, numeric: bool) -> Column {
-    Column {
-        md: md.into(),
-        tex: md.into(),
-        csv: csv.into(),
-        csv_only: false,
-        numeric,
-    }
-}
-
-fn text(s: impl Into<String>) -> Cell {
-    Cell::Text(s.into())
-}
-
 /// `x` with two decimals, "-" when not finite.
 fn fixed2(x: f64) -> String {
     if x.is_finite() {
@@ -184,42 +170,40 @@ fn fixed2(x: f64) -> String {
 pub fn stats_table(a: &Analysis) -> Table {
     let h = pct(a.settings.half_width);
     let columns = vec![
-        column("city", "scope", false),
-        column("arch", "arch", false),
-        column("KPI", "kpi", false),
-        column("n", "n", true),
-        column("mean %", "mean", true),
-        column("95 % CI of the mean", "ci", true),
-        column("std %", "std", true),
-        column("p5 %", "p5", true),
-        column("p25 %", "p25", true),
-        column("median %", "p50", true),
-        column("p75 %", "p75", true),
-        column("p95 %", "p95", true),
-        column("S▲ reachable %", "s_tri", true),
-        column(&format!("n for ±{h} pp"), "needed", true),
+        Column::new("city", "scope", false),
+        Column::new("arch", "arch", false),
+        Column::new("KPI", "kpi", false),
+        Column::new("n", "n", true),
+        Column::new("mean %", "mean", true),
+        Column::new("95 % CI of the mean", "ci", true),
+        Column::new("std %", "std", true),
+        Column::new("p5 %", "p5", true),
+        Column::new("p25 %", "p25", true),
+        Column::new("median %", "p50", true),
+        Column::new("p75 %", "p75", true),
+        Column::new("p95 %", "p95", true),
+        Column::new("S▲ reachable %", "s_tri", true),
+        Column::new(&format!("n for ±{h} pp"), "needed", true),
     ];
     let rows = a
         .kpi_stats
         .iter()
         .map(|k| {
             let s = &k.summary;
-            vec![
-                text(&k.scope),
-                text(k.arch.name()),
-                text(k.kpi.label()),
+            let mut row = vec![
+                Cell::text(&k.scope),
+                Cell::text(k.arch.name()),
+                Cell::text(k.kpi.label()),
                 Cell::Int(s.n),
                 Cell::Pct(s.mean, false),
-                text(format!("[{}, {}]", pct(k.mean_ci_lo), pct(k.mean_ci_hi))),
-                Cell::Pct(s.std, false),
-                Cell::Pct(s.p5, false),
-                Cell::Pct(s.p25, false),
-                Cell::Pct(s.p50, false),
-                Cell::Pct(s.p75, false),
-                Cell::Pct(s.p95, false),
+                Cell::text(format!("[{}, {}]", pct(k.mean_ci_lo), pct(k.mean_ci_hi))),
+            ];
+            row.extend(s.spread_cells());
+            row.extend([
                 Cell::Pct(k.s_tri_reachable_share, false),
-                text(k.needed_missions.map_or("-".into(), |n| n.to_string())),
-            ]
+                Cell::text(k.needed_missions.map_or("-".into(), |n| n.to_string())),
+            ]);
+            row
         })
         .collect();
     Table {
@@ -237,16 +221,16 @@ pub fn stats_table(a: &Analysis) -> Table {
 /// The ranked terms of one regression (Markdown).
 fn terms_table(r: &Regression) -> Table {
     let columns = vec![
-        column("rank", "rank", true),
-        column("feature", "feature", false),
-        column("β (std.)", "beta", true),
-        column("95 % CI of β", "ci", true),
-        column("t", "t", true),
-        column("ΔR² if dropped", "r2_drop", true),
-        column("VIF", "vif", true),
-        column("r alone", "r", true),
-        column("pp per unit", "raw", true),
-        column("matters", "matters", false),
+        Column::new("rank", "rank", true),
+        Column::new("feature", "feature", false),
+        Column::new("β (std.)", "beta", true),
+        Column::new("95 % CI of β", "ci", true),
+        Column::new("t", "t", true),
+        Column::new("ΔR² if dropped", "r2_drop", true),
+        Column::new("VIF", "vif", true),
+        Column::new("r alone", "r", true),
+        Column::new("pp per unit", "raw", true),
+        Column::new("matters", "matters", false),
     ];
     let rows = r
         .terms
@@ -254,19 +238,19 @@ fn terms_table(r: &Regression) -> Table {
         .map(|t| {
             vec![
                 Cell::Int(t.rank),
-                text(t.feature.label()),
-                text(fixed2(t.beta)),
-                text(format!(
+                Cell::text(t.feature.label()),
+                Cell::text(fixed2(t.beta)),
+                Cell::text(format!(
                     "[{}, {}]",
                     fixed2(t.beta_ci_lo),
                     fixed2(t.beta_ci_hi)
                 )),
-                text(format!("{:.1}", t.t)),
-                text(format!("{:.3}", t.r2_drop)),
-                text(format!("{:.1}", t.vif)),
-                text(fixed2(t.r)),
-                text(format!("{:.3}", t.raw * 100.0)),
-                text(if t.matters { "yes" } else { "no" }),
+                Cell::text(format!("{:.1}", t.t)),
+                Cell::text(format!("{:.3}", t.r2_drop)),
+                Cell::text(format!("{:.1}", t.vif)),
+                Cell::text(fixed2(t.r)),
+                Cell::text(format!("{:.3}", t.raw * 100.0)),
+                Cell::text(if t.matters { "yes" } else { "no" }),
             ]
         })
         .collect();

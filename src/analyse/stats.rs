@@ -27,7 +27,7 @@ pub struct KpiStats {
     pub kpi: KpiColumn,
     /// n, mean, std and percentiles.
     #[serde(flatten)]
-    pub summary: SummaryOut,
+    pub summary: Summary,
     /// Bootstrap interval of the mean, lower end.
     pub mean_ci_lo: f64,
     /// Bootstrap interval of the mean, upper end.
@@ -36,42 +36,6 @@ pub struct KpiStats {
     pub s_tri_reachable_share: f64,
     /// Missions for an interval of the asked half-width (None for n < 2).
     pub needed_missions: Option<u64>,
-}
-
-/// [`Summary`] as written to JSON.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct SummaryOut {
-    /// Missions.
-    pub n: usize,
-    /// Mean.
-    pub mean: f64,
-    /// Sample standard deviation.
-    pub std: f64,
-    /// Percentiles 5, 25, 50, 75, 95.
-    pub p5: f64,
-    /// 25th percentile.
-    pub p25: f64,
-    /// Median.
-    pub p50: f64,
-    /// 75th percentile.
-    pub p75: f64,
-    /// 95th percentile.
-    pub p95: f64,
-}
-
-impl From<Summary> for SummaryOut {
-    fn from(s: Summary) -> Self {
-        Self {
-            n: s.n,
-            mean: s.mean,
-            std: s.std,
-            p5: s.p5,
-            p25: s.p25,
-            p50: s.p50,
-            p75: s.p75,
-            p95: s.p95,
-        }
-    }
 }
 
 /// The rows of one (scope, arch) group and their features.
@@ -132,7 +96,7 @@ pub fn kpi_stats(groups: &[Group], s: &BootstrapSettings, half_width: f64) -> Ve
                 scope: g.scope.clone(),
                 arch: g.arch,
                 kpi: *kpi,
-                summary: summary.into(),
+                summary,
                 mean_ci_lo: lo,
                 mean_ci_hi: hi,
                 s_tri_reachable_share: reach as f64 / g.rows.len().max(1) as f64,

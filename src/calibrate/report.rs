@@ -9,20 +9,6 @@ use crate::study::write_atomic;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-fn col(name: &str, numeric: bool) -> Column {
-    Column {
-        md: name.into(),
-        tex: name.into(),
-        csv: name.into(),
-        csv_only: false,
-        numeric,
-    }
-}
-
-fn t(s: impl Into<String>) -> Cell {
-    Cell::Text(s.into())
-}
-
 /// Target, published value, tolerance, ours at the start and at the best
 /// point (fine grid), and whether each is met.
 pub fn residual_table(spec: &CalibrationSpec, res: &CalibrationResult) -> Table {
@@ -37,7 +23,7 @@ pub fn residual_table(spec: &CalibrationSpec, res: &CalibrationResult) -> Table 
     ]
     .iter()
     .enumerate()
-    .map(|(i, n)| col(n, (1..=5).contains(&i)))
+    .map(|(i, n)| Column::new(n, n, (1..=5).contains(&i)))
     .collect();
     let rows = spec
         .targets
@@ -45,13 +31,13 @@ pub fn residual_table(spec: &CalibrationSpec, res: &CalibrationResult) -> Table 
         .enumerate()
         .map(|(i, tg)| {
             vec![
-                t(tg.kpi.to_string()),
-                t(num(tg.value)),
-                t(num(tg.tol)),
-                t(num(res.start.y[i])),
-                t(num(res.best.y[i])),
-                t(num(res.best.y[i] - tg.value)),
-                t(if res.best.met(spec, i) { "yes" } else { "no" }),
+                Cell::text(tg.kpi.to_string()),
+                Cell::text(num(tg.value)),
+                Cell::text(num(tg.tol)),
+                Cell::text(num(res.start.y[i])),
+                Cell::text(num(res.best.y[i])),
+                Cell::text(num(res.best.y[i] - tg.value)),
+                Cell::text(if res.best.met(spec, i) { "yes" } else { "no" }),
             ]
         })
         .collect();
@@ -64,15 +50,25 @@ pub fn residual_table(spec: &CalibrationSpec, res: &CalibrationResult) -> Table 
 
 /// Change of every target KPI over 10 % of each parameter's range.
 pub fn sensitivity_table(spec: &CalibrationSpec, res: &CalibrationResult) -> Table {
-    let mut columns = vec![col("parameter", false), col("best", true)];
-    columns.extend(spec.targets.iter().map(|tg| col(&tg.kpi.to_string(), true)));
+    let mut columns = vec![
+        Column::new("parameter", "parameter", false),
+        Column::new("best", "best", true),
+    ];
+    columns.extend(spec.targets.iter().map(|tg| {
+        let k = tg.kpi.to_string();
+        Column::new(&k, &k, true)
+    }));
     let rows = spec
         .parameters
         .iter()
         .enumerate()
         .map(|(i, p)| {
-            let mut r = vec![t(p.key.clone()), t(num(res.best.x[i]))];
-            r.extend(res.sensitivity.per_tenth[i].iter().map(|v| t(num(*v))));
+            let mut r = vec![Cell::text(p.key.clone()), Cell::text(num(res.best.x[i]))];
+            r.extend(
+                res.sensitivity.per_tenth[i]
+                    .iter()
+                    .map(|v| Cell::text(num(*v))),
+            );
             r
         })
         .collect();
@@ -98,21 +94,21 @@ pub fn conflict_table(spec: &CalibrationSpec, res: &CalibrationResult) -> Table 
     let columns = names
         .iter()
         .enumerate()
-        .map(|(i, n)| col(n, i >= 2))
+        .map(|(i, n)| Column::new(n, n, i >= 2))
         .collect();
     let rows = res
         .conflicts
         .iter()
         .map(|c| {
             vec![
-                t(spec.targets[c.pair.0].kpi.to_string()),
-                t(spec.targets[c.pair.1].kpi.to_string()),
+                Cell::text(spec.targets[c.pair.0].kpi.to_string()),
+                Cell::text(spec.targets[c.pair.1].kpi.to_string()),
                 Cell::Int(c.met.0),
                 Cell::Int(c.met.1),
                 Cell::Int(c.met.2),
-                t(num(c.best_joint.0)),
+                Cell::text(num(c.best_joint.0)),
                 Cell::Int(c.best_joint.1),
-                t(num(c.cosine)),
+                Cell::text(num(c.cosine)),
             ]
         })
         .collect();
@@ -134,7 +130,7 @@ pub fn unreachable_table(spec: &CalibrationSpec, res: &CalibrationResult) -> Tab
     ]
     .iter()
     .enumerate()
-    .map(|(i, n)| col(n, i >= 1))
+    .map(|(i, n)| Column::new(n, n, i >= 1))
     .collect();
     let rows = res
         .unreachable

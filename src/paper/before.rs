@@ -2,7 +2,7 @@
 //! previous `h2hev paper --out`), for the before → after table.
 
 use super::*;
-use crate::report::tables::{Cell, Table};
+use crate::report::tables::{Cell, Column, Table};
 use crate::vehicle::Arch;
 use std::collections::HashMap;
 use std::path::Path;
@@ -138,11 +138,11 @@ pub fn before_after_table(res: &PaperResults, before: &Before) -> Table {
             before.dir
         ),
         columns: vec![
-            col("cycle, arch", "cycle_arch", false),
-            col("ΔH2_add %", "dh2_add_pct", false),
-            col("ΔH2 %", "dh2_pct", false),
-            col("f_x %", "f_x_pct", false),
-            col("paper ΔH2_add / ΔH2 / f_x %", "paper_pct", false),
+            Column::new("cycle, arch", "cycle_arch", false),
+            Column::new("ΔH2_add %", "dh2_add_pct", false),
+            Column::new("ΔH2 %", "dh2_pct", false),
+            Column::new("f_x %", "f_x_pct", false),
+            Column::new("paper ΔH2_add / ΔH2 / f_x %", "paper_pct", false),
         ],
         rows,
     }

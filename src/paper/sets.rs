@@ -11,7 +11,7 @@ use crate::cycle::Cycle;
 use crate::evaluate::{evaluate_arch, Settings};
 use crate::kpi::Kpis;
 use crate::mission::Mission;
-use crate::report::tables::{summarize, Cell, Summary, Table};
+use crate::report::tables::{summarize, Cell, Column, Summary, Table};
 use crate::simulate::simulate_base;
 use crate::study::collect_inputs;
 use crate::vehicle::{Arch, VehicleParams};
@@ -160,13 +160,13 @@ pub fn distribution_table(sets: &[SetRun]) -> Table {
                   percentile] in %"
             .into(),
         columns: vec![
-            col("set", "set", false),
-            col("arch", "arch", false),
-            col("missions", "missions", true),
-            col("S▲ reachable %", "s_tri_reachable_pct", true),
-            col("ΔH2_add %", "dh2_add_pct_median_p5_p95", false),
-            col("ΔH2 %", "dh2_pct_median_p5_p95", false),
-            col("f_x %", "f_x_pct_median_p5_p95", false),
+            Column::new("set", "set", false),
+            Column::new("arch", "arch", false),
+            Column::new("missions", "missions", true),
+            Column::new("S▲ reachable %", "s_tri_reachable_pct", true),
+            Column::new("ΔH2_add %", "dh2_add_pct_median_p5_p95", false),
+            Column::new("ΔH2 %", "dh2_pct_median_p5_p95", false),
+            Column::new("f_x %", "f_x_pct_median_p5_p95", false),
         ],
         rows,
     }

@@ -4,24 +4,9 @@ use super::*;
 use crate::report::tables::{Cell, Column, Table};
 use crate::vehicle::Arch;
 
-/// A column whose Markdown and LaTeX heading is `md`.
-pub(super) fn col(md: &str, csv: &str, numeric: bool) -> Column {
-    Column {
-        md: md.into(),
-        tex: md.into(),
-        csv: csv.into(),
-        csv_only: false,
-        numeric,
-    }
-}
-
 fn csv_only(mut c: Column) -> Column {
     c.csv_only = true;
     c
-}
-
-fn text(s: impl Into<String>) -> Cell {
-    Cell::Text(s.into())
 }
 
 /// Table 5 for every hybrid on the four Table-5 cycles, with the paper's
@@ -38,18 +23,18 @@ pub fn table5(res: &PaperResults) -> Table {
                 .flatten();
             let p = |f: fn(&PaperTable5) -> f64, marked: bool| match paper {
                 Some(t) => Cell::Pct(f(&t), marked && !t.s_tri_reachable),
-                None => text("–"),
+                None => Cell::text("–"),
             };
             rows.push(vec![
-                text(run.which.label()),
-                text(arch.name()),
+                Cell::text(run.which.label()),
+                Cell::text(arch.name()),
                 Cell::Pct(k.dh2_add, m),
                 Cell::Pct(k.dh2, m),
                 Cell::Pct(k.f_x, false),
                 p(|t| t.dh2_add, true),
                 p(|t| t.dh2, true),
                 p(|t| t.f_x, false),
-                text(k.s_tri_reachable.to_string()),
+                Cell::text(k.s_tri_reachable.to_string()),
             ]);
         }
     }
@@ -58,15 +43,15 @@ pub fn table5(res: &PaperResults) -> Table {
                   (NOx = 0.1·NOx₀) is unreachable and S■ stands in for it"
             .into(),
         columns: vec![
-            col("cycle", "cycle", false),
-            col("arch", "arch", false),
-            col("ΔH2_add %", "dh2_add_pct", true),
-            col("ΔH2 %", "dh2_pct", true),
-            col("f_x %", "f_x_pct", true),
-            col("paper ΔH2_add %", "paper_dh2_add_pct", true),
-            col("paper ΔH2 %", "paper_dh2_pct", true),
-            col("paper f_x %", "paper_f_x_pct", true),
-            csv_only(col("S▲ reachable", "s_tri_reachable", false)),
+            Column::new("cycle", "cycle", false),
+            Column::new("arch", "arch", false),
+            Column::new("ΔH2_add %", "dh2_add_pct", true),
+            Column::new("ΔH2 %", "dh2_pct", true),
+            Column::new("f_x %", "f_x_pct", true),
+            Column::new("paper ΔH2_add %", "paper_dh2_add_pct", true),
+            Column::new("paper ΔH2 %", "paper_dh2_pct", true),
+            Column::new("paper f_x %", "paper_f_x_pct", true),
+            csv_only(Column::new("S▲ reachable", "s_tri_reachable", false)),
         ],
         rows,
     }
@@ -99,11 +84,11 @@ pub fn equal_nox_table(res: &PaperResults) -> Table {
                 })
                 .unwrap_or_default();
             vec![
-                text(format!("{} vs {}", c.a, c.b)),
+                Cell::text(format!("{} vs {}", c.a, c.b)),
                 Cell::Pct(ours, false),
                 Cell::Pct(paper, false),
-                text(format!("{:+.1}", (ours - paper) * 100.0)),
-                text(note),
+                Cell::text(format!("{:+.1}", (ours - paper) * 100.0)),
+                Cell::text(note),
             ]
         })
         .collect();
@@ -112,11 +97,11 @@ pub fn equal_nox_table(res: &PaperResults) -> Table {
                   relative H2 difference H2_a/H2_b − 1 in %"
             .into(),
         columns: vec![
-            col("comparison", "comparison", false),
-            col("ours %", "ours_pct", true),
-            col("paper %", "paper_pct", true),
-            col("ours − paper (pp)", "diff_pp", true),
-            col("S⁻⁻ interpolated", "note", false),
+            Column::new("comparison", "comparison", false),
+            Column::new("ours %", "ours_pct", true),
+            Column::new("paper %", "paper_pct", true),
+            Column::new("ours − paper (pp)", "diff_pp", true),
+            Column::new("S⁻⁻ interpolated", "note", false),
         ],
         rows,
     }
@@ -130,19 +115,19 @@ pub fn cycles_table(res: &PaperResults) -> Table {
         .map(|run| {
             let f = &run.features;
             let sav = |a: Arch| {
-                run.arch(a).map_or(text("–"), |r| {
+                run.arch(a).map_or(Cell::text("–"), |r| {
                     Cell::Pct(r.kpis.equal_nox_h2_saving, false)
                 })
             };
             vec![
-                text(run.which.label()),
-                text(&run.name),
-                text(format!("{:.0}", f.duration_s)),
-                text(format!("{:.1}", f.distance_m / 1e3)),
-                text(format!("{:.1}", f.mean_speed_kmh)),
-                text(format!("{:.1}", f.elevation_gain_per_km)),
-                text(format!("{:.2}", run.base.h2_kg_per_100km)),
-                text(format!("{:.1}", run.base.nox_mg_per_km)),
+                Cell::text(run.which.label()),
+                Cell::text(&run.name),
+                Cell::text(format!("{:.0}", f.duration_s)),
+                Cell::text(format!("{:.1}", f.distance_m / 1e3)),
+                Cell::text(format!("{:.1}", f.mean_speed_kmh)),
+                Cell::text(format!("{:.1}", f.elevation_gain_per_km)),
+                Cell::text(format!("{:.2}", run.base.h2_kg_per_100km)),
+                Cell::text(format!("{:.1}", run.base.nox_mg_per_km)),
                 sav(Arch::Mixed),
                 sav(Arch::Series),
                 sav(Arch::Parallel),
@@ -154,17 +139,17 @@ pub fn cycles_table(res: &PaperResults) -> Table {
                   1 − H2(S⁻⁻)/H2₀ in %"
             .into(),
         columns: vec![
-            col("cycle", "cycle", false),
-            col("file", "file", false),
-            col("duration s", "duration_s", true),
-            col("distance km", "distance_km", true),
-            col("mean speed km/h", "mean_speed_kmh", true),
-            col("ascent m/km", "elevation_gain_per_km", true),
-            col("H2₀ kg/100 km", "h2_0_kg_per_100km", true),
-            col("NOx₀ mg/km", "nox_0_mg_per_km", true),
-            col("mixed saving %", "mixed_equal_nox_saving_pct", true),
-            col("series saving %", "series_equal_nox_saving_pct", true),
-            col("parallel saving %", "parallel_equal_nox_saving_pct", true),
+            Column::new("cycle", "cycle", false),
+            Column::new("file", "file", false),
+            Column::new("duration s", "duration_s", true),
+            Column::new("distance km", "distance_km", true),
+            Column::new("mean speed km/h", "mean_speed_kmh", true),
+            Column::new("ascent m/km", "elevation_gain_per_km", true),
+            Column::new("H2₀ kg/100 km", "h2_0_kg_per_100km", true),
+            Column::new("NOx₀ mg/km", "nox_0_mg_per_km", true),
+            Column::new("mixed saving %", "mixed_equal_nox_saving_pct", true),
+            Column::new("series saving %", "series_equal_nox_saving_pct", true),
+            Column::new("parallel saving %", "parallel_equal_nox_saving_pct", true),
         ],
         rows,
     }
@@ -189,7 +174,7 @@ pub fn convention_table(main: &PaperResults, fair: &PaperResults) -> Table {
                 .and_then(|c| c.arch(Arch::Mixed))
                 .map_or(f64::NAN, |m| g(&m.kpis))
         };
-        let mut row = vec![text(format!("{}, mixed", which.label()))];
+        let mut row = vec![Cell::text(format!("{}, mixed", which.label()))];
         row.extend(both(&|r| k(r, |x| x.dh2_add)));
         row.extend(both(&|r| k(r, |x| x.dh2)));
         row.extend(both(&|r| k(r, |x| x.f_x)));
@@ -201,9 +186,14 @@ pub fn convention_table(main: &PaperResults, fair: &PaperResults) -> Table {
                 .and_then(|w| compare(w, c))
                 .unwrap_or(f64::NAN)
         };
-        let mut row = vec![text(format!("WLTC, {} vs {} at equal NOx", c.a, c.b))];
+        let mut row = vec![Cell::text(format!("WLTC, {} vs {} at equal NOx", c.a, c.b))];
         row.extend(both(&v));
-        row.extend([text(""), text(""), text(""), text("")]);
+        row.extend([
+            Cell::text(""),
+            Cell::text(""),
+            Cell::text(""),
+            Cell::text(""),
+        ]);
         rows.push(row);
     }
     Table {
@@ -212,13 +202,13 @@ pub fn convention_table(main: &PaperResults, fair: &PaperResults) -> Table {
                   H2_a/H2_b − 1 in the first pair"
             .into(),
         columns: vec![
-            col("cycle", "cycle", false),
-            col("ΔH2_add paper conv.", "dh2_add_pct_paper_convention", true),
-            col("ΔH2_add fair", "dh2_add_pct_fair", true),
-            col("ΔH2 paper conv.", "dh2_pct_paper_convention", true),
-            col("ΔH2 fair", "dh2_pct_fair", true),
-            col("f_x paper conv.", "f_x_pct_paper_convention", true),
-            col("f_x fair", "f_x_pct_fair", true),
+            Column::new("cycle", "cycle", false),
+            Column::new("ΔH2_add paper conv.", "dh2_add_pct_paper_convention", true),
+            Column::new("ΔH2_add fair", "dh2_add_pct_fair", true),
+            Column::new("ΔH2 paper conv.", "dh2_pct_paper_convention", true),
+            Column::new("ΔH2 fair", "dh2_pct_fair", true),
+            Column::new("f_x paper conv.", "f_x_pct_paper_convention", true),
+            Column::new("f_x fair", "f_x_pct_fair", true),
         ],
         rows,
     }

@@ -8,6 +8,7 @@ use crate::pareto::{pareto_points, parse_front_csv, Front, FrontRow};
 use crate::vehicle::Arch;
 use plotters::chart::{ChartContext, MeshStyle};
 use plotters::coord::ranged1d::AsRangedCoord;
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::full_palette;
@@ -195,25 +196,10 @@ pub fn tradeoff_svg(path: &Path, title: &str, series: &[FrontSeries]) -> Result<
 
 fn draw_tradeoff(path: &Path, title: &str, series: &[FrontSeries]) -> DrawResult {
     let root = canvas(path)?;
-    let xs = series
+    let points = series
         .iter()
-        .flat_map(|s| s.pareto.iter().chain(&s.dominated).map(|p| p.0));
-    let (x0, x1) = log_range(xs, &[0.1, 1.0]);
-    let ys = series
-        .iter()
-        .flat_map(|s| s.pareto.iter().chain(&s.dominated).map(|p| p.1));
-    let (y0, y1) = lin_range(ys, &[1.0], 0.06);
-    let mut chart = house_chart(&root, (title, 24), 75, (x0..x1).log_scale(), y0..y1)?;
-    house_mesh(
-        chart
-            .configure_mesh()
-            .x_desc("NOx / NOx₀ (–, log scale)")
-            .y_desc("H2 / H2₀ (–)")
-            .x_label_formatter(&|x| fmt_tick(*x))
-            .y_label_formatter(&|y| format!("{y:.2}")),
-        0.12,
-    )
-    .draw()?;
+        .flat_map(|s| s.pareto.iter().chain(&s.dominated).copied());
+    let (mut chart, (y0, y1)) = front_axes(&root, (title, 24), points, 0.06)?;
     chart
         .draw_series(DashedLineSeries::new(
             vec![(0.1, y0), (0.1, y1)],
@@ -310,6 +296,38 @@ where
         .x_label_area_size(55)
         .y_label_area_size(y_label_px)
         .build_cartesian_2d(x, y)?)
+}
+
+/// A chart of normalised fronts: log NOx/NOx₀ against H2/H2₀.
+pub(crate) type FrontChart<'c, DB> =
+    ChartContext<'c, DB, Cartesian2d<LogCoord<f64>, RangedCoordf64>>;
+
+/// The axes of a chart of normalised fronts, mesh drawn: NOx/NOx₀ on a log
+/// scale (0.1 and 1 always in range) against H2/H2₀ (1 always in range,
+/// `y_pad` of headroom). Returns the chart and its H2/H2₀ range.
+pub(crate) fn front_axes<'c, DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    title: (&str, u32),
+    points: impl Iterator<Item = (f64, f64)> + Clone,
+    y_pad: f64,
+) -> DrawResult<(FrontChart<'c, DB>, (f64, f64))>
+where
+    DB::ErrorType: 'static,
+{
+    let (x0, x1) = log_range(points.clone().map(|p| p.0), &[0.1, 1.0]);
+    let (y0, y1) = lin_range(points.map(|p| p.1), &[1.0], y_pad);
+    let mut chart = house_chart(area, title, 75, (x0..x1).log_scale(), y0..y1)?;
+    house_mesh(
+        chart
+            .configure_mesh()
+            .x_desc("NOx / NOx₀ (–, log scale)")
+            .y_desc("H2 / H2₀ (–)")
+            .x_label_formatter(&|x| fmt_tick(*x))
+            .y_label_formatter(&|y| format!("{y:.2}")),
+        0.12,
+    )
+    .draw()?;
+    Ok((chart, (y0, y1)))
 }
 
 /// The axes of every chart: fonts, no minor grid, a light major grid

@@ -3,7 +3,7 @@
 //! [`VehicleSpec`] (one TOML file) by [`VehicleParams::new`], so a
 //! `VehicleParams` is always ready to evaluate.
 
-use super::spec::{Masses, ParamsError, VehicleSpec};
+use super::spec::{map_paths, Masses, ParamsError, VehicleSpec, MAP_KEYS};
 use crate::components::{Battery, Driveline, Engine, Machine, ParamError, Road};
 use std::path::{Path, PathBuf};
 
@@ -81,15 +81,12 @@ impl VehicleParams {
     /// ([`VehicleParams::load`]), with their keys, as paths relative to the
     /// folder of `file`, in the order engine fuel, engine NOx, machine loss.
     pub fn map_files(&self, file: &Path) -> Vec<(&'static str, PathBuf)> {
-        let (engine, machine) = (self.engine.spec(), self.machine.spec());
-        [
-            ("engine.fuel_map_csv", &engine.fuel_map_csv),
-            ("engine.nox_map_csv", &engine.nox_map_csv),
-            ("machine.loss_map_csv", &machine.loss_map_csv),
-        ]
-        .into_iter()
-        .filter_map(|(key, p)| p.as_ref().map(|p| (key, map_dir(file).join(p))))
-        .collect()
+        let paths = map_paths(self.engine.spec(), self.machine.spec());
+        MAP_KEYS
+            .iter()
+            .zip(paths)
+            .filter_map(|(m, p)| p.map(|p| (m.dotted, map_dir(file).join(p))))
+            .collect()
     }
 
     /// The parameter set this model was built from.

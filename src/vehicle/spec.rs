@@ -11,25 +11,49 @@ use crate::components::{
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-/// The optional keys (section, key, what it holds): measured maps that
-/// replace the analytic laws, paths relative to the parameter file.
-const OPTIONAL_KEYS: [(&str, &str, &str); 3] = [
-    (
-        "engine",
-        "fuel_map_csv",
-        "measured H2 map, g/s over rad/s x Nm",
-    ),
-    (
-        "engine",
-        "nox_map_csv",
-        "measured NOx map, mg/s over rad/s x Nm",
-    ),
-    (
-        "machine",
-        "loss_map_csv",
-        "measured loss map, W over rad/s x Nm",
-    ),
+/// A measured map a vehicle file may name (an optional key).
+pub struct MapKey {
+    /// Its section.
+    pub section: &'static str,
+    /// Its key in the section.
+    pub key: &'static str,
+    /// The dotted key, `section.key`.
+    pub dotted: &'static str,
+    /// What the map holds.
+    pub what: &'static str,
+}
+
+/// The measured maps that replace the analytic laws (paths relative to the
+/// parameter file), in the order of [`map_paths`].
+pub const MAP_KEYS: [MapKey; 3] = [
+    MapKey {
+        section: "engine",
+        key: "fuel_map_csv",
+        dotted: "engine.fuel_map_csv",
+        what: "measured H2 map, g/s over rad/s x Nm",
+    },
+    MapKey {
+        section: "engine",
+        key: "nox_map_csv",
+        dotted: "engine.nox_map_csv",
+        what: "measured NOx map, mg/s over rad/s x Nm",
+    },
+    MapKey {
+        section: "machine",
+        key: "loss_map_csv",
+        dotted: "machine.loss_map_csv",
+        what: "measured loss map, W over rad/s x Nm",
+    },
 ];
+
+/// The path each of [`MAP_KEYS`] names, in that order.
+pub fn map_paths<'a>(engine: &'a EngineSpec, machine: &'a MachineSpec) -> [Option<&'a PathBuf>; 3] {
+    [
+        engine.fuel_map_csv.as_ref(),
+        engine.nox_map_csv.as_ref(),
+        machine.loss_map_csv.as_ref(),
+    ]
+}
 
 /// Largest vehicle parameter file, bytes (1 MiB; the defaults take 3 KB).
 pub const MAX_VEHICLE_FILE_BYTES: u64 = 1 << 20;
@@ -182,13 +206,12 @@ impl VehicleSpec {
         for line in self.to_toml_string().lines() {
             out.push_str(line);
             out.push('\n');
-            for (section, key, what) in OPTIONAL_KEYS {
-                let set = match key {
-                    "fuel_map_csv" => self.engine.fuel_map_csv.is_some(),
-                    "nox_map_csv" => self.engine.nox_map_csv.is_some(),
-                    _ => self.machine.loss_map_csv.is_some(),
-                };
-                if line == format!("[{section}]") && !set {
+            let paths = map_paths(&self.engine, &self.machine);
+            for (m, path) in MAP_KEYS.iter().zip(paths) {
+                if path.is_none()
+                    && line.strip_prefix('[').and_then(|l| l.strip_suffix(']')) == Some(m.section)
+                {
+                    let (key, what) = (m.key, m.what);
                     out.push_str(&format!("# {key} = \"{key}.csv\"  # optional: {what}\n"));
                 }
             }

@@ -1,28 +1,28 @@
 //! The per-mission KPI table (paper Table 5): mission, arch, ΔH2_add, ΔH2, f_x.
 
-use super::render::{col, Cell, Table};
+use super::render::{Cell, Column, Table};
 use crate::study::TableRow;
 
 /// The per-mission KPI table; a value that is absent or not finite is an
 /// empty cell in CSV and "-" otherwise.
 pub fn kpi_table(rows: &[TableRow]) -> Table {
-    let mut reach = col("S▲ reachable", "S reachable", "s_tri_reachable", false);
+    let mut reach = Column::with_tex("S▲ reachable", "S reachable", "s_tri_reachable", false);
     reach.csv_only = true;
     Table {
         caption:
             "KPIs per mission in %; ■: S▲ (NOx = 0.1·NOx₀) is unreachable and S■ stands in for it"
                 .into(),
         columns: vec![
-            col("mission", "mission", "mission_id", false),
-            col("arch", "arch", "arch", false),
-            col(
+            Column::with_tex("mission", "mission", "mission_id", false),
+            Column::with_tex("arch", "arch", "arch", false),
+            Column::with_tex(
                 "ΔH2_add %",
                 "$\\Delta H_{2,\\mathrm{add}}$ (\\%)",
                 "dh2_add_pct",
                 true,
             ),
-            col("ΔH2 %", "$\\Delta H_2$ (\\%)", "dh2_pct", true),
-            col("f_x %", "$f_x$ (\\%)", "f_x_pct", true),
+            Column::with_tex("ΔH2 %", "$\\Delta H_2$ (\\%)", "dh2_pct", true),
+            Column::with_tex("f_x %", "$f_x$ (\\%)", "f_x_pct", true),
             reach,
         ],
         rows: rows

@@ -39,6 +39,13 @@ pub enum Cell {
     Pct(f64, bool),
 }
 
+impl Cell {
+    /// A text cell.
+    pub fn text(s: impl Into<String>) -> Self {
+        Self::Text(s.into())
+    }
+}
+
 /// One column: its headers per format, and whether only CSV shows it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Column {
@@ -54,13 +61,21 @@ pub struct Column {
     pub numeric: bool,
 }
 
-pub(super) fn col(md: &str, tex: &str, csv: &str, numeric: bool) -> Column {
-    Column {
-        md: md.into(),
-        tex: tex.into(),
-        csv: csv.into(),
-        csv_only: false,
-        numeric,
+impl Column {
+    /// A column headed `md` in Markdown and LaTeX and `csv` in CSV.
+    pub fn new(md: &str, csv: &str, numeric: bool) -> Self {
+        Self::with_tex(md, md, csv, numeric)
+    }
+
+    /// A column with its own LaTeX heading.
+    pub fn with_tex(md: &str, tex: &str, csv: &str, numeric: bool) -> Self {
+        Self {
+            md: md.into(),
+            tex: tex.into(),
+            csv: csv.into(),
+            csv_only: false,
+            numeric,
+        }
     }
 }
 
@@ -227,7 +242,7 @@ mod tests {
     fn a_value_that_is_not_finite_is_an_empty_cell_in_csv_only() {
         let t = Table {
             caption: "c".into(),
-            columns: vec![col("a", "a", "a", true), col("b", "b", "b", true)],
+            columns: vec![Column::new("a", "a", true), Column::new("b", "b", true)],
             rows: vec![vec![Cell::Pct(f64::NAN, true), Cell::Pct(0.5, false)]],
         };
         assert_eq!(t.render(Format::Csv), "a,b\n,50.0\n");

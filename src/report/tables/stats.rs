@@ -7,7 +7,7 @@
 //! not-yet-run missions; n of a KPI is the rows with a finite value.
 
 use super::merge::Merged;
-use super::render::{col, Cell, Table};
+use super::render::{Cell, Column, Table};
 use crate::study::{KpiColumn, MissingRow, NoRow, TableRow};
 use crate::vehicle::Arch;
 use serde::Serialize;
@@ -32,6 +32,13 @@ pub struct Summary {
     pub p75: f64,
     /// 95th percentile.
     pub p95: f64,
+}
+
+impl Summary {
+    /// The cells of the spread, in percent: std, p5, p25, p50, p75, p95.
+    pub fn spread_cells(&self) -> [Cell; 6] {
+        [self.std, self.p5, self.p25, self.p50, self.p75, self.p95].map(|x| Cell::Pct(x, false))
+    }
 }
 
 /// The p-quantile (p in [0, 1]) of sorted values, linear between order
@@ -229,16 +236,16 @@ pub fn group_stats(m: &Merged) -> Vec<GroupStats> {
 /// The statistics table: one row per (family, arch, KPI); `n` of `of` rows
 /// used, and in CSV also why the others are not.
 pub fn stats_table(stats: &[GroupStats]) -> Table {
-    let num = |md: &str, tex: &str, csv: &str| col(md, tex, csv, true);
+    let num = |md: &str, tex: &str, csv: &str| Column::with_tex(md, tex, csv, true);
     let csv_only = |csv: &str| {
         let mut c = num(csv, csv, csv);
         c.csv_only = true;
         c
     };
     let columns = vec![
-        col("family", "family", "family", false),
-        col("arch", "arch", "arch", false),
-        col("KPI", "KPI", "kpi", false),
+        Column::with_tex("family", "family", "family", false),
+        Column::with_tex("arch", "arch", "arch", false),
+        Column::with_tex("KPI", "KPI", "kpi", false),
         num("n", "$n$", "n"),
         num("of", "of", "n_expected"),
         num("mean %", "mean (\\%)", "mean_pct"),
@@ -262,25 +269,23 @@ pub fn stats_table(stats: &[GroupStats]) -> Table {
     for g in stats {
         for k in &g.kpis {
             let (s, c) = (&k.summary, &k.counts);
-            rows.push(vec![
+            let mut row = vec![
                 Cell::Text(g.family.clone()),
                 Cell::Text(g.arch.name().into()),
                 Cell::Text(k.kpi.label().into()),
                 Cell::Int(s.n),
                 Cell::Int(c.expected()),
                 Cell::Pct(s.mean, false),
-                Cell::Pct(s.std, false),
-                Cell::Pct(s.p5, false),
-                Cell::Pct(s.p25, false),
-                Cell::Pct(s.p50, false),
-                Cell::Pct(s.p75, false),
-                Cell::Pct(s.p95, false),
+            ];
+            row.extend(s.spread_cells());
+            row.extend([
                 Cell::Pct(g.s_tri_share, false),
                 Cell::Int(c.failed),
                 Cell::Int(c.not_run),
                 Cell::Int(c.non_finite),
                 Cell::Int(c.absent),
             ]);
+            rows.push(row);
         }
     }
     Table {
