@@ -172,6 +172,15 @@ pub struct ModelArgs {
     pub grade_window_m: f64,
 }
 
+/// Options of reading cycle files.
+#[derive(Args, Debug, Clone)]
+pub struct InputArgs {
+    /// Vehicle to read from a SUMO FCD export (needed when it holds several;
+    /// other formats hold one vehicle and ignore it, with a warning).
+    #[arg(long, value_name = "ID")]
+    pub vehicle_id: Option<String>,
+}
+
 /// Options of the DP and the control grid.
 #[derive(Args, Debug, Clone)]
 pub struct GridArgs {
@@ -201,7 +210,8 @@ pub struct GridArgs {
 /// `h2hev mission FILE...`
 #[derive(Args, Debug)]
 pub struct MissionArgs {
-    /// Cycle CSV files.
+    /// Cycle files: h2hev CSV, FASTSim 2/3 CSV, SUMO FCD XML or
+    /// emissionsDrivingCycle timeline (README "Formats").
     ///
     /// Limits (README "Formats"): at most 64 MiB and 1e6 samples, steps of at
     /// most 60 s (shorter gaps are interpolated linearly), at most 24 h, speed
@@ -209,6 +219,9 @@ pub struct MissionArgs {
     /// least 1 m driven.
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
+    /// Input options.
+    #[command(flatten)]
+    pub input: InputArgs,
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
@@ -241,8 +254,12 @@ pub enum VehicleCommand {
 /// `h2hev simulate`
 #[derive(Args, Debug)]
 pub struct SimulateArgs {
-    /// Cycle CSV file.
+    /// Cycle file: h2hev CSV, FASTSim 2/3 CSV, SUMO FCD XML or
+    /// emissionsDrivingCycle timeline (README "Formats").
     pub file: PathBuf,
+    /// Input options.
+    #[command(flatten)]
+    pub input: InputArgs,
     /// Architecture (only `base` has no control to optimise).
     #[arg(long, default_value = "base")]
     pub arch: Arch,
@@ -260,13 +277,17 @@ pub struct SimulateArgs {
 /// `h2hev front`
 #[derive(Args, Debug)]
 pub struct FrontArgs {
-    /// Cycle CSV file.
+    /// Cycle file: h2hev CSV, FASTSim 2/3 CSV, SUMO FCD XML or
+    /// emissionsDrivingCycle timeline (README "Formats").
     ///
     /// Limits (README "Formats"): at most 64 MiB and 1e6 samples, steps of at
     /// most 60 s (shorter gaps are interpolated linearly), at most 24 h, speed
     /// in [0, 250] km/h, altitude in [-1000, 9000] m or |grade| <= 100 %, at
     /// least 1 m driven.
     pub file: PathBuf,
+    /// Input options.
+    #[command(flatten)]
+    pub input: InputArgs,
     /// Architecture: mixed, series, parallel or all.
     #[arg(long, default_value = "all")]
     pub arch: String,
@@ -302,9 +323,13 @@ manifest.json is refused.";
 /// `h2hev study`
 #[derive(Args, Debug)]
 pub struct StudyArgs {
-    /// Cycle CSV files, folders of cycle files (every *.csv but index.csv) or index.csv files.
+    /// Cycle files, folders of cycle files (every *.csv and SUMO FCD *.xml
+    /// but index.csv; what is skipped is listed) or index.csv files.
     #[arg(required = true)]
     pub inputs: Vec<PathBuf>,
+    /// Input options.
+    #[command(flatten)]
+    pub input: InputArgs,
     /// Output folder (must be empty or absent unless --resume).
     #[arg(long)]
     pub out: PathBuf,
@@ -447,8 +472,11 @@ pub enum PlotCommand {
     },
     /// Engine operating points of S★ and S▲ on the NOx map, for one cycle.
     Engine {
-        /// Cycle CSV file.
+        /// Cycle file (any format of README "Formats").
         file: PathBuf,
+        /// Input options.
+        #[command(flatten)]
+        input: InputArgs,
         /// Architecture (mixed, series or parallel).
         #[arg(long, default_value = "mixed")]
         arch: Arch,

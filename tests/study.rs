@@ -260,7 +260,7 @@ fn inputs_from_an_index_and_shard_validation() {
         .failure()
         .stderr(contains("1 ≤ i ≤ n"));
     let inputs = h2hev::study::collect_inputs(&[set.clone(), set.join("m01.csv")]).unwrap();
-    let ids: Vec<&str> = inputs.iter().map(|m| m.id.as_str()).collect();
+    let ids: Vec<&str> = inputs.missions.iter().map(|m| m.id.as_str()).collect();
     assert_eq!(
         ids,
         ["m00", "m01", "m02"],

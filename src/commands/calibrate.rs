@@ -1,9 +1,8 @@
 //! `h2hev calibrate`.
 
-use crate::cli::CalibrateArgs;
+use crate::cli::{CalibrateArgs, InputArgs};
 use anyhow::{Context, Result};
 use h2hev::calibrate::{calibrate, write_files, CalibrationSpec, Phase, PointResult, RunOptions};
-use h2hev::cycle::Cycle;
 use h2hev::paper::urban_cycle;
 use h2hev::vehicle::VehicleParams;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -24,7 +23,7 @@ pub fn run(a: CalibrateArgs) -> Result<ExitCode> {
         None => (VehicleParams::default(), Path::new(".").to_path_buf()),
     };
     let urban = match &a.urban {
-        Some(p) => Cycle::read_csv(p)?,
+        Some(p) => super::load_cycle(p, &InputArgs { vehicle_id: None })?,
         None => urban_cycle().context("reading the built-in urban cycle")?,
     };
     let bar = ProgressBar::new(spec.search.max_evals as u64);

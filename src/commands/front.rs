@@ -139,7 +139,7 @@ pub fn run(a: FrontArgs) -> Result<ExitCode> {
     let archs = parse_archs(&a.arch)?;
     let params = load_params(&a.model, Convention::Fair)?;
     let settings = settings_from(&a.model, &a.grid)?;
-    let mission = load_mission(&a.file, &settings)?;
+    let mission = load_mission(&a.file, &a.input, &settings)?;
     let base = simulate_base(&params, &mission)?;
     let results = archs
         .iter()

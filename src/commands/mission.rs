@@ -1,9 +1,9 @@
 //! `h2hev mission`.
 
-use super::print_json_list;
+use super::{load_cycle, print_json_list};
 use crate::cli::MissionArgs;
 use anyhow::{Context, Result};
-use h2hev::cycle::{Cycle, GradeOptions};
+use h2hev::cycle::GradeOptions;
 use h2hev::mission::rde::RdeCheck;
 use h2hev::mission::{Features, Mission};
 use serde::Serialize;
@@ -27,7 +27,7 @@ pub fn run(a: MissionArgs) -> Result<ExitCode> {
     let mut missions = Vec::new();
     let mut checks = Vec::new();
     for f in &a.files {
-        let c = Cycle::read_csv(f)?;
+        let c = load_cycle(f, &a.input)?;
         let context = || format!("building the mission of {}", f.display());
         missions.push(Mission::from_cycle(&c, &opts).with_context(context)?);
         if a.rde {

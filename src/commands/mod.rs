@@ -13,9 +13,9 @@ mod study;
 mod table;
 mod vehicle;
 
-use crate::cli::{Cli, Command, GridArgs, ModelArgs};
+use crate::cli::{Cli, Command, GridArgs, InputArgs, ModelArgs};
 use anyhow::{Context, Result};
-use h2hev::cycle::Cycle;
+use h2hev::cycle::{read_cycle, Cycle, ReadOptions};
 use h2hev::evaluate::Settings;
 use h2hev::mission::Mission;
 use h2hev::vehicle::{Convention, VehicleParams};
@@ -57,9 +57,25 @@ pub fn raw_params(model: &ModelArgs) -> Result<VehicleParams> {
     })
 }
 
+/// The read options of the command line.
+pub fn read_options(input: &InputArgs) -> ReadOptions {
+    ReadOptions {
+        vehicle_id: input.vehicle_id.clone(),
+    }
+}
+
+/// Reads a cycle file of any format; its warnings go to standard error.
+pub fn load_cycle(path: &Path, input: &InputArgs) -> Result<Cycle> {
+    let read = read_cycle(path, &read_options(input))?;
+    for w in &read.warnings {
+        eprintln!("warning: {w}");
+    }
+    Ok(read.cycle)
+}
+
 /// Reads a cycle file and builds its mission.
-pub fn load_mission(path: &Path, settings: &Settings) -> Result<Mission> {
-    let cycle = Cycle::read_csv(path)?;
+pub fn load_mission(path: &Path, input: &InputArgs, settings: &Settings) -> Result<Mission> {
+    let cycle = load_cycle(path, input)?;
     Mission::from_cycle(&cycle, &settings.grade())
         .with_context(|| format!("building the mission of {}", path.display()))
 }

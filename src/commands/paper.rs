@@ -1,9 +1,8 @@
 //! `h2hev paper`.
 
 use super::{raw_params, settings_from};
-use crate::cli::PaperArgs;
+use crate::cli::{InputArgs, PaperArgs};
 use anyhow::{Context, Result};
-use h2hev::cycle::Cycle;
 use h2hev::paper::{
     paper_cycles, read_index, run_paper, run_set, run_summary, select_urban, urban_cycle,
     write_report, Before, MissionSet, PaperError, PaperStudy, URBAN_RULE,
@@ -69,7 +68,7 @@ pub fn run(a: PaperArgs) -> Result<ExitCode> {
     let before = a.before.as_deref().map(Before::read).transpose()?;
     let sets = mission_sets(&a)?;
     let urban = match &a.urban {
-        Some(p) => Cycle::read_csv(p)?,
+        Some(p) => super::load_cycle(p, &InputArgs { vehicle_id: None })?,
         None => urban_cycle().context("reading the built-in urban cycle")?,
     };
     let cycles = paper_cycles(urban)?;

@@ -24,6 +24,7 @@ pub fn run(c: PlotCommand) -> Result<ExitCode> {
         PlotCommand::Study { dirs, out, fronts } => plot_study(&dirs, &out, fronts)?,
         PlotCommand::Engine {
             file,
+            input,
             arch,
             out,
             model,
@@ -35,7 +36,7 @@ pub fn run(c: PlotCommand) -> Result<ExitCode> {
             );
             let params = load_params(&model, Convention::Fair)?;
             let settings = settings_from(&model, &grid)?;
-            let mission = load_mission(&file, &settings)?;
+            let mission = load_mission(&file, &input, &settings)?;
             let base = simulate_base(&params, &mission)?;
             let r = evaluate_arch(&params, &mission, &base, arch, &settings)?;
             let set = candidates(&params, &mission, arch, &settings.candidates)?;

@@ -16,7 +16,7 @@ pub fn run(a: SimulateArgs) -> Result<ExitCode> {
     let params = load_params(&a.model, Convention::Fair)?;
     let mut settings = Settings::standard();
     settings.grade_window_m = a.model.grade_window_m;
-    let mission = load_mission(&a.file, &settings)?;
+    let mission = load_mission(&a.file, &a.input, &settings)?;
     let sim = simulate_base(&params, &mission)?;
     if let Some(t) = &a.trace {
         write_trace(&sim.trace, t).with_context(|| format!("writing the trace {}", t.display()))?;

@@ -1,7 +1,7 @@
 //! `h2hev study`.
 
 use super::front::parse_archs;
-use super::{load_params, settings_from};
+use super::{load_params, read_options, settings_from};
 use crate::cli::StudyArgs;
 use anyhow::Result;
 use h2hev::study::{collect_inputs, run_study, Progress, StudyConfig, StudyDir};
@@ -50,7 +50,15 @@ impl Reporter {
                     None => eprintln!("{line}"),
                 }
             }
-            Progress::Finished { id, error, wall_s } => {
+            Progress::Finished {
+                id,
+                error,
+                wall_s,
+                warnings,
+            } => {
+                for w in warnings {
+                    self.line(format!("warning: {id}: {w}"));
+                }
                 let n = self.done.fetch_add(1, Ordering::SeqCst) + 1;
                 let total = self.total.load(Ordering::SeqCst);
                 match (&self.bar, error) {
@@ -69,6 +77,14 @@ impl Reporter {
         }
     }
 
+    /// One line above the bar, or on standard error without one.
+    fn line(&self, line: String) {
+        match &self.bar {
+            Some(b) => b.println(line),
+            None => eprintln!("{line}"),
+        }
+    }
+
     fn finish(&self) {
         if let Some(b) = &self.bar {
             b.finish_and_clear();
@@ -81,6 +97,10 @@ pub fn run(a: StudyArgs) -> Result<ExitCode> {
     let params = load_params(&a.model, Convention::Fair)?;
     let settings = settings_from(&a.model, &a.grid)?;
     let inputs = collect_inputs(&a.inputs)?;
+    for s in &inputs.skipped {
+        eprintln!("study: skipped {}: {}", s.path.display(), s.reason);
+    }
+    let inputs = inputs.missions;
     let cfg = StudyConfig {
         out_dir: a.out.clone(),
         archs,
@@ -90,6 +110,7 @@ pub fn run(a: StudyArgs) -> Result<ExitCode> {
         resume: a.resume,
         shard: a.shard,
         threads: a.threads,
+        read: read_options(&a.input),
     };
     let reporter = Reporter::new();
     let summary = run_study(&cfg, &inputs, &|p| reporter.event(p));

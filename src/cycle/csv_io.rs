@@ -2,41 +2,29 @@
 //!
 //! Format: lines starting with `#` are comments; `# key: value` comments are
 //! metadata (kept in order, wherever they appear; other comments are ignored).
-//! Blank lines are skipped. The first other line is the header, whose names carry
-//! units: `time_s` (required), exactly one of `speed_mps` / `speed_kmh`
-//! (required), at most one of `altitude_m` / `grade_pct`. Other columns are
-//! accepted and dropped. Fields are separated by commas and may be wrapped in
+//! Blank lines are skipped. The first other line is the header, in h2hev's
+//! names (units in the names: `time_s` (required), exactly one of `speed_mps`
+//! / `speed_kmh` (required), at most one of `altitude_m` / `grade_pct`) or
+//! FASTSim's (see [`super::header`]). Other columns are not read; each gives
+//! a [`ReadWarning`]. Fields are separated by commas and may be wrapped in
 //! double quotes (`""` inside quotes is a quote); a field cannot span lines.
 
 use std::io::Read;
 use std::path::Path;
 
 use super::error::{CycleError, Location};
-use super::units::{SpeedUnit, MAX_COLUMNS, MAX_FILE_BYTES, MAX_METADATA, MAX_SAMPLES};
-use super::validate::{self, Columns, ProfileKind};
+use super::header::{self, Dialect, Header};
+use super::input::{self, parse_metadata, parse_number, Layout, RawColumns};
+use super::units::{MAX_COLUMNS, MAX_METADATA, MAX_SAMPLES};
+use super::warning::ReadWarning;
 use super::Cycle;
 use crate::textfile;
 
-const TIME: &str = "time_s";
-/// Starts of column names (lower case) that look like a road profile; one of
-/// them in a file without `altitude_m` or `grade_pct` is an error, not a flat road.
-const PROFILE_LIKE: [&str; 6] = ["alt", "elevation", "height", "grade", "slope", "gradient"];
-
-/// Column indices resolved from the header.
-struct Header {
-    line: usize,
-    names: Vec<String>,
-    time: usize,
-    speed: (usize, SpeedUnit),
-    profile: Option<(usize, ProfileKind)>,
-}
-
-/// Columns as read, in file units, with the physical line of every sample.
-struct RawColumns {
-    lines: Vec<usize>,
-    time_s: Vec<f64>,
-    speed: Vec<f64>,
-    profile: Vec<f64>,
+/// A cycle read from CSV text, its dialect and the warnings of its header.
+pub(super) struct ParsedCsv {
+    pub cycle: Cycle,
+    pub dialect: Dialect,
+    pub warnings: Vec<ReadWarning>,
 }
 
 impl Cycle {
@@ -50,24 +38,15 @@ impl Cycle {
         Cycle::from_reader(&source_name, file)
     }
 
-    /// Reads and validates a cycle CSV from `reader`. `source_name` appears in
-    /// every error message; its file stem becomes the cycle name. At most
-    /// [`MAX_FILE_BYTES`] are read, so memory
-    /// stays bounded whatever the input.
+    /// Reads and validates a cycle CSV (h2hev's or FASTSim's header) from
+    /// `reader`. `source_name` appears in every error message; its file stem
+    /// becomes the cycle name. At most [`MAX_FILE_BYTES`] are read, so memory
+    /// stays bounded whatever the input. The warnings about columns that are
+    /// not read are dropped: files from users go through
+    /// [`super::read_cycle`], which returns them.
     pub fn from_reader<R: Read>(source_name: &str, reader: R) -> Result<Cycle, CycleError> {
-        let bytes = textfile::read_limited(reader, MAX_FILE_BYTES)
-            .map_err(|cause| CycleError::Io {
-                path: source_name.to_string(),
-                cause,
-            })?
-            .ok_or_else(|| CycleError::TooLarge {
-                source_name: source_name.to_string(),
-            })?;
-        let text = textfile::decode(&bytes).map_err(|at| CycleError::NotUtf8 {
-            source_name: source_name.to_string(),
-            at,
-        })?;
-        parse(source_name, text)
+        let bytes = input::read_bytes(source_name, reader)?;
+        Ok(parse(source_name, input::decode(source_name, &bytes)?)?.cycle)
     }
 
     /// Writes the cycle as CSV (see [`Cycle::to_csv_string`]).
@@ -114,16 +93,10 @@ fn one_line(s: &str) -> String {
 }
 
 /// Parses and validates CSV text.
-fn parse(source_name: &str, text: &str) -> Result<Cycle, CycleError> {
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+pub(super) fn parse(source_name: &str, text: &str) -> Result<ParsedCsv, CycleError> {
     let mut metadata = Vec::new();
-    let mut header: Option<Header> = None;
-    let mut raw = RawColumns {
-        lines: Vec::new(),
-        time_s: Vec::new(),
-        speed: Vec::new(),
-        profile: Vec::new(),
-    };
+    let mut header: Option<(Header, Vec<ReadWarning>)> = None;
+    let mut raw = RawColumns::default();
     for (index, line) in textfile::lines(text).enumerate() {
         let line_no = index + 1;
         let trimmed = line.trim();
@@ -144,23 +117,23 @@ fn parse(source_name: &str, text: &str) -> Result<Cycle, CycleError> {
         }
         match &header {
             None => header = Some(parse_header(at, trimmed)?),
-            Some(h) => parse_row(h, at, trimmed, &mut raw)?,
+            Some((h, _)) => parse_row(h, at, trimmed, &mut raw)?,
         }
     }
-    let header = header.ok_or_else(|| CycleError::NoHeader {
+    let (header, warnings) = header.ok_or_else(|| CycleError::NoHeader {
         source_name: source_name.to_string(),
     })?;
-    build(source_name, metadata, &header, raw)
-}
-
-/// `key: value` from the text after `#`; `None` for plain comments.
-fn parse_metadata(comment: &str) -> Option<(String, String)> {
-    let (key, value) = comment.split_once(':')?;
-    let key = key.trim();
-    if key.is_empty() {
-        return None;
-    }
-    Some((key.to_string(), value.trim().to_string()))
+    let layout = Layout {
+        line: header.line,
+        time_name: header.time.1,
+        speed: (header.speed.1, header.speed.2),
+        profile: header.profile.map(|(_, unit, name)| (unit, name)),
+    };
+    Ok(ParsedCsv {
+        cycle: input::build(source_name, metadata, &layout, raw)?,
+        dialect: header.dialect,
+        warnings,
+    })
 }
 
 /// Number of fields of one line (commas outside double quotes, plus one),
@@ -199,72 +172,12 @@ fn split_fields(line: &str) -> Vec<String> {
     fields.into_iter().map(|f| f.trim().to_string()).collect()
 }
 
-fn parse_header(at: Location, line: &str) -> Result<Header, CycleError> {
+fn parse_header(at: Location, line: &str) -> Result<(Header, Vec<ReadWarning>), CycleError> {
     let found = count_fields(line);
     if found > MAX_COLUMNS {
         return Err(CycleError::TooManyColumns { at, found });
     }
-    let names = split_fields(line);
-    let time = find_one(&at, &names, &[TIME])?;
-    let speed_units = [SpeedUnit::MetresPerSecond, SpeedUnit::KilometresPerHour];
-    let speed = find_one(&at, &names, &speed_units.map(SpeedUnit::column))?;
-    let profile_kinds = [ProfileKind::AltitudeM, ProfileKind::GradePct];
-    let profile = find_one(&at, &names, &profile_kinds.map(ProfileKind::column))?;
-    let missing = |what, accepted: Vec<&'static str>| CycleError::MissingColumn {
-        at: at.clone(),
-        what,
-        accepted,
-        found: names.clone(),
-    };
-    let time = time.ok_or_else(|| missing("time", vec![TIME]))?.0;
-    let speed =
-        speed.ok_or_else(|| missing("speed", speed_units.map(SpeedUnit::column).to_vec()))?;
-    if profile.is_none() {
-        check_no_unread_profile(&at, &names)?;
-    }
-    Ok(Header {
-        line: at.line.unwrap_or(0),
-        time,
-        speed: (speed.0, speed_units[speed.1]),
-        profile: profile.map(|(col, k)| (col, profile_kinds[k])),
-        names,
-    })
-}
-
-/// Refuses a column that looks like a road profile (see [`PROFILE_LIKE`]).
-fn check_no_unread_profile(at: &Location, names: &[String]) -> Result<(), CycleError> {
-    let looks_like_profile = |name: &&String| {
-        let lower = name.to_ascii_lowercase();
-        PROFILE_LIKE.iter().any(|p| lower.starts_with(p))
-    };
-    match names.iter().find(looks_like_profile) {
-        Some(name) => Err(CycleError::UnreadProfile {
-            at: at.clone(),
-            name: name.clone(),
-        }),
-        None => Ok(()),
-    }
-}
-
-/// Finds at most one of `accepted` in `names`: `(column index, index in accepted)`.
-fn find_one(
-    at: &Location,
-    names: &[String],
-    accepted: &[&'static str],
-) -> Result<Option<(usize, usize)>, CycleError> {
-    let mut hits = names
-        .iter()
-        .enumerate()
-        .filter_map(|(col, name)| accepted.iter().position(|a| a == name).map(|k| (col, k)));
-    let first = hits.next();
-    if let (Some(a), Some(b)) = (first, hits.next()) {
-        return Err(CycleError::ConflictingColumns {
-            at: at.clone(),
-            first: names[a.0].clone(),
-            second: names[b.0].clone(),
-        });
-    }
-    Ok(first)
+    header::resolve(&at, &split_fields(line))
 }
 
 fn parse_row(h: &Header, at: Location, line: &str, raw: &mut RawColumns) -> Result<(), CycleError> {
@@ -272,78 +185,22 @@ fn parse_row(h: &Header, at: Location, line: &str, raw: &mut RawColumns) -> Resu
         return Err(CycleError::TooManySamples { at });
     }
     let found = count_fields(line);
-    if found != h.names.len() {
+    if found != h.width {
         return Err(CycleError::FieldCount {
             at,
-            expected: h.names.len(),
+            expected: h.width,
             found,
         });
     }
     let fields = split_fields(line);
     let number = |col: usize, name| parse_number(&at, name, &fields[col]);
-    raw.time_s.push(number(h.time, TIME)?);
-    raw.speed.push(number(h.speed.0, h.speed.1.column())?);
-    if let Some((col, kind)) = h.profile {
-        raw.profile.push(number(col, kind.column())?);
+    raw.time_s.push(number(h.time.0, h.time.1)?);
+    raw.speed.push(number(h.speed.0, h.speed.2)?);
+    if let Some((col, _, name)) = h.profile {
+        raw.profile.push(number(col, name)?);
     }
     raw.lines.push(at.line.unwrap_or(0));
     Ok(())
-}
-
-fn parse_number(at: &Location, column: &'static str, text: &str) -> Result<f64, CycleError> {
-    text.parse::<f64>().map_err(|_| CycleError::NotANumber {
-        at: at.clone(),
-        column,
-        text: text.to_string(),
-    })
-}
-
-/// Validates the raw columns in file units, then converts them to SI.
-fn build(
-    source_name: &str,
-    metadata: Vec<(String, String)>,
-    h: &Header,
-    raw: RawColumns,
-) -> Result<Cycle, CycleError> {
-    let unit = h.speed.1;
-    let cols = Columns {
-        time_s: &raw.time_s,
-        speed: &raw.speed,
-        speed_unit: unit,
-        profile: h.profile.map(|(_, kind)| (kind, raw.profile.as_slice())),
-    };
-    let at = |i: usize| Location {
-        source_name: source_name.to_string(),
-        line: Some(raw.lines.get(i).copied().unwrap_or(h.line)),
-        sample: i,
-    };
-    validate::validate(&cols, &at)?;
-    validate::check_distance(&cols, &at)?;
-    let speed_mps = match unit {
-        SpeedUnit::MetresPerSecond => raw.speed,
-        SpeedUnit::KilometresPerHour => raw.speed.iter().map(|v| v / 3.6).collect(),
-    };
-    let (mut altitude_m, mut grade_pct) = (None, None);
-    match h.profile.map(|(_, kind)| kind) {
-        Some(ProfileKind::AltitudeM) => altitude_m = Some(raw.profile),
-        Some(ProfileKind::GradePct) => grade_pct = Some(raw.profile),
-        None => {}
-    }
-    Ok(Cycle {
-        name: stem(source_name),
-        metadata,
-        time_s: raw.time_s,
-        speed_mps,
-        altitude_m,
-        grade_pct,
-    })
-}
-
-fn stem(source_name: &str) -> String {
-    Path::new(source_name)
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| source_name.to_string())
 }
 
 #[cfg(test)]
@@ -386,8 +243,14 @@ mod tests {
 
     #[test]
     fn error_missing_time_column_lists_found_and_accepted() {
-        let text = "# a: b\nt,speed_kmh\n0,0\n1,1\n";
-        assert_error(text, 2, &["no time column", "[t, speed_kmh]", "time_s"]);
+        let text = "# a: b\nstamp,speed_kmh\n0,0\n1,1\n";
+        assert_error(text, 2, &["no time column", "[stamp, speed_kmh]", "time_s"]);
+        let text = "t,speed_kmh\n0,0\n1,1\n";
+        assert_error(
+            text,
+            1,
+            &["column `t` holds the time without a unit", "time_s"],
+        );
     }
 
     #[test]

@@ -33,6 +33,40 @@ impl fmt::Display for Location {
     }
 }
 
+/// Vehicle ids of an FCD export, for messages: the first few and how many
+/// there are.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct VehicleIds {
+    /// The first ids, in the order of the file.
+    pub first: Vec<String>,
+    /// Distinct ids counted.
+    pub count: usize,
+    /// Whether counting stopped at a limit (then there are more than `count`).
+    pub more: bool,
+}
+
+impl VehicleIds {
+    /// How many vehicles there are: the count, or "more than" it.
+    pub fn count_text(&self) -> String {
+        match self.more {
+            false => self.count.to_string(),
+            true => format!("more than {}", self.count),
+        }
+    }
+}
+
+impl fmt::Display for VehicleIds {
+    /// The first ids, quoted, and `…` when there are more.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let quoted: Vec<String> = self.first.iter().map(|id| format!("`{id}`")).collect();
+        write!(f, "{}", quoted.join(", "))?;
+        if self.more || self.count > self.first.len() {
+            write!(f, ", …")?;
+        }
+        Ok(())
+    }
+}
+
 /// Everything that can go wrong when reading, building or writing a cycle.
 #[derive(Debug, thiserror::Error)]
 pub enum CycleError {
@@ -84,13 +118,31 @@ pub enum CycleError {
     /// (`altitude`, `elevation_ft`, `slope`, ...), which would make the road flat.
     #[error(
         "{at}: column `{name}` looks like a road profile but is not read; expected \
-         `altitude_m` (m) or `grade_pct` (%): rename it (or drop it for a flat road)"
+         {expected}: rename it (or drop it for a flat road)"
     )]
     UnreadProfile {
         /// Location of the header.
         at: Location,
         /// The column name.
         name: String,
+        /// The accepted profile columns of the file's dialect.
+        expected: &'static str,
+    },
+    /// A column names a time or speed without its unit (`time`, `speed`).
+    #[error(
+        "{at}: column `{name}` holds the {what} without a unit; name it with its unit, one \
+         of: {}",
+        .accepted.join(", ")
+    )]
+    NoUnit {
+        /// Location of the header.
+        at: Location,
+        /// The column name.
+        name: String,
+        /// What the column holds ("time", "speed").
+        what: &'static str,
+        /// Accepted column names.
+        accepted: Vec<&'static str>,
     },
     /// The input holds no header line.
     #[error("{source_name}: no header line found; expected a header such as `time_s,speed_kmh`")]
@@ -160,7 +212,7 @@ pub enum CycleError {
     },
     /// Time does not increase from one sample to the next.
     #[error(
-        "{at}, column time_s: value {} is not greater than the previous time \
+        "{at}, column {column}: value {} is not greater than the previous time \
          {}; expected strictly increasing time in s",
         Num(*.time_s),
         Num(*.previous_s)
@@ -168,6 +220,8 @@ pub enum CycleError {
     TimeNotIncreasing {
         /// Location of the second sample.
         at: Location,
+        /// Name of the time column.
+        column: &'static str,
         /// Time of this sample in s.
         time_s: f64,
         /// Time of the previous sample in s.
@@ -175,7 +229,7 @@ pub enum CycleError {
     },
     /// Two consecutive samples are too far apart in time.
     #[error(
-        "{at}, column time_s: time jumps from {} s to {} s, a gap of {} s; expected steps \
+        "{at}, column {column}: time jumps from {} s to {} s, a gap of {} s; expected steps \
          of at most {} s (shorter gaps are interpolated linearly; split the recording at \
          longer ones)",
         Num(*.time_prev_s),
@@ -186,6 +240,8 @@ pub enum CycleError {
     TimeStep {
         /// Location of the second sample.
         at: Location,
+        /// Name of the time column.
+        column: &'static str,
         /// Time of the first sample in s.
         time_prev_s: f64,
         /// Time of the second sample in s.
@@ -193,7 +249,7 @@ pub enum CycleError {
     },
     /// The cycle lasts longer than a mission can.
     #[error(
-        "{at}, column time_s: value {} s is {} s after the first sample; expected a cycle \
+        "{at}, column {column}: value {} s is {} s after the first sample; expected a cycle \
          of at most {} s (24 h)",
         Num(*.time_s),
         Approx(*.duration_s),
@@ -202,6 +258,8 @@ pub enum CycleError {
     TooLong {
         /// Location of the first sample past the limit.
         at: Location,
+        /// Name of the time column.
+        column: &'static str,
         /// Its time in s.
         time_s: f64,
         /// Its time after the first sample, s.
@@ -231,10 +289,9 @@ pub enum CycleError {
     },
     /// Two consecutive samples imply an impossible acceleration.
     #[error(
-        "{at}, column {}: speed changes from {} to {} {} between \
+        "{at}, column {column}: speed changes from {} to {} {} between \
          t = {} s and t = {} s, an acceleration of {} m/s²; \
          expected |acceleration| <= {} m/s²",
-        .unit.column(),
         Num(*.speed_prev),
         Num(*.speed),
         .unit.symbol(),
@@ -246,6 +303,8 @@ pub enum CycleError {
     Acceleration {
         /// Location of the second sample.
         at: Location,
+        /// Name of the speed column.
+        column: &'static str,
         /// Unit (and so column) of the speeds.
         unit: SpeedUnit,
         /// Time of the first sample in s.
@@ -280,5 +339,108 @@ pub enum CycleError {
         expected: usize,
         /// Number of values given.
         found: usize,
+    },
+    /// An FCD file is not well-formed XML.
+    #[error("{at}: malformed XML ({reason}); expected a SUMO FCD export (sumo --fcd-output)")]
+    Xml {
+        /// Where the parser stopped.
+        at: Location,
+        /// The parser's message.
+        reason: String,
+    },
+    /// An XML file whose root element is not `<fcd-export>`.
+    #[error(
+        "{at}: the root element is <{root}>; expected <fcd-export> (a SUMO FCD export, \
+         sumo --fcd-output)"
+    )]
+    NotFcd {
+        /// Location of the root element.
+        at: Location,
+        /// Its name.
+        root: String,
+    },
+    /// An FCD element lacks an attribute the reader needs.
+    #[error("{at}: <{element}> has no `{attribute}` attribute; expected {expected}")]
+    MissingAttribute {
+        /// Location of the element.
+        at: Location,
+        /// The element.
+        element: &'static str,
+        /// The attribute.
+        attribute: &'static str,
+        /// What was expected.
+        expected: &'static str,
+    },
+    /// A `<vehicle>` outside a `<timestep>`.
+    #[error("{at}: <vehicle> outside a <timestep>; expected every <vehicle> inside a <timestep time=\"..\">")]
+    OutsideTimestep {
+        /// Location of the vehicle.
+        at: Location,
+    },
+    /// An FCD export without any vehicle.
+    #[error(
+        "{source_name}: the FCD export holds no <vehicle>; expected the trajectory of one vehicle"
+    )]
+    NoVehicle {
+        /// File (or stream) name.
+        source_name: String,
+    },
+    /// An FCD export of several vehicles and no vehicle chosen.
+    #[error(
+        "{source_name}: the FCD export holds {} vehicles ({ids}); choose one with \
+         --vehicle-id ID",
+        .ids.count_text()
+    )]
+    SeveralVehicles {
+        /// File (or stream) name.
+        source_name: String,
+        /// The vehicles found.
+        ids: VehicleIds,
+    },
+    /// The chosen vehicle is not in the FCD export.
+    #[error(
+        "{source_name}: no vehicle `{id}` in the FCD export; it holds {} vehicle(s): {ids}",
+        .ids.count_text()
+    )]
+    UnknownVehicle {
+        /// File (or stream) name.
+        source_name: String,
+        /// The id asked for.
+        id: String,
+        /// The vehicles found.
+        ids: VehicleIds,
+    },
+    /// A timeline header names a column the timeline format does not have there.
+    #[error("{at}: column {column} of the timeline header is `{name}`; expected {expected}")]
+    TimelineHeader {
+        /// Location of the header.
+        at: Location,
+        /// 1-based column.
+        column: usize,
+        /// The name found.
+        name: String,
+        /// What was expected.
+        expected: &'static str,
+    },
+    /// A timeline line with fewer than two fields.
+    #[error(
+        "{at}: found {found} field(s); expected time;speed[;acceleration[;slope]] separated by `;`"
+    )]
+    TimelineFields {
+        /// Location of the line.
+        at: Location,
+        /// Fields found.
+        found: usize,
+    },
+    /// A timeline without header, read in m/s, failed validation.
+    #[error(
+        "{cause}; the speeds of a timeline without a header line are read in m/s \
+         (emissionsDrivingCycle's default): if they are in km/h (emissionsDrivingCycle \
+         --kmh), make the first line `time_s;speed_kmh;acceleration` (the tool skips it \
+         with --timeline-file.skip 1)"
+    )]
+    AssumedSpeedUnit {
+        /// The validation error.
+        cause: Box<CycleError>,
     },
 }

@@ -1,40 +1,56 @@
-//! Driving cycles: the [`Cycle`] type, CSV read/write, validation, resampling,
-//! grade from altitude, the standard cycles and the files of generated
-//! missions ([`generated`]).
+//! Driving cycles: the [`Cycle`] type, the readers of cycle files (h2hev's
+//! CSV, FASTSim 2 and 3 CSVs, SUMO FCD exports, emissionsDrivingCycle
+//! timelines: [`read_cycle`]) and CSV writing, validation, resampling, grade
+//! from altitude, the standard cycles and the files of generated missions
+//! ([`generated`]).
 //!
 //! A cycle is a time series of vehicle speed with an optional road profile
 //! (altitude or grade). All values are SI (s, m/s, m) except `grade_pct`, which
-//! is kept in percent as given in the file. A `Cycle` is always valid: every
+//! is kept in percent (100 · rise / run). A `Cycle` is always valid: every
 //! constructor validates (see [`validate`]).
 
 mod csv_io;
 mod error;
+mod fcd;
 pub mod generated;
 mod grade;
+mod header;
 pub mod index;
+mod input;
 #[cfg(test)]
 mod limits_tests;
 pub mod out_dir;
 mod pyfmt;
+mod read;
+#[cfg(test)]
+mod read_tests;
 mod resample;
 pub mod standard;
 mod stops;
+mod timeline;
 mod units;
 pub mod validate;
+mod warning;
 
-pub use error::{CycleError, Location};
+pub use error::{CycleError, Location, VehicleIds};
+pub use fcd::MAX_TRACKED_IDS;
 pub use grade::{cumulative_distance_m, GradeOptions, GradeProfile};
 pub use index::{IndexError, IndexRow, INDEX_FILE};
+pub use read::{
+    folder_entry, read_cycle, read_cycle_from, CycleFormat, ReadCycle, ReadOptions,
+    CYCLE_EXTENSIONS,
+};
 pub use standard::{standard_cycles, write_standard_cycles};
 pub use stops::{count_stops, STANDSTILL_MPS};
 pub use units::{
-    SpeedUnit, ALTITUDE_RANGE_M, MAX_ABS_GRADE_PCT, MAX_ABS_TIME_S, MAX_ACCEL_MPS2, MAX_COLUMNS,
-    MAX_DURATION_S, MAX_FILE_BYTES, MAX_METADATA, MAX_SAMPLES, MAX_SPEED_KMH, MAX_TIME_STEP_S,
-    MIN_DISTANCE_M, MIN_SAMPLES,
+    SpeedUnit, ALTITUDE_RANGE_M, MAX_ABS_GRADE_PCT, MAX_ABS_SLOPE_DEG, MAX_ABS_TIME_S,
+    MAX_ACCEL_MPS2, MAX_COLUMNS, MAX_DURATION_S, MAX_FILE_BYTES, MAX_METADATA, MAX_SAMPLES,
+    MAX_SPEED_KMH, MAX_TIME_STEP_S, MIN_DISTANCE_M, MIN_SAMPLES,
 };
-pub use validate::ProfileKind;
+pub use validate::{ProfileKind, ProfileUnit};
+pub use warning::ReadWarning;
 
-use validate::Columns;
+use validate::{Columns, Profile};
 
 /// A validated driving cycle.
 #[derive(Debug, Clone, PartialEq)]
@@ -99,11 +115,20 @@ impl Cycle {
             });
         }
         self.check_lengths()?;
-        let profile = self.profile();
+        let profile = self.profile().map(|(kind, values)| Profile {
+            unit: match kind {
+                ProfileKind::AltitudeM => ProfileUnit::Metres,
+                ProfileKind::GradePct => ProfileUnit::Percent,
+            },
+            name: kind.column(),
+            values,
+        });
         let cols = Columns {
             time_s: &self.time_s,
+            time_name: "time_s",
             speed: &self.speed_mps,
             speed_unit: SpeedUnit::MetresPerSecond,
+            speed_name: SpeedUnit::MetresPerSecond.column(),
             profile,
         };
         validate::validate(&cols, &at)

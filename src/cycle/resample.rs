@@ -32,6 +32,7 @@ impl Cycle {
         let duration_s = self.duration_s();
         if duration_s.is_nan() || duration_s > MAX_DURATION_S {
             return Err(CycleError::TooLong {
+                column: "time_s",
                 at: Location {
                     source_name: self.name.clone(),
                     line: None,

@@ -33,6 +33,8 @@ pub const MAX_FILE_BYTES: u64 = 64 << 20;
 pub const MAX_COLUMNS: usize = 1024;
 /// Largest number of `# key: value` metadata lines of a cycle file.
 pub const MAX_METADATA: usize = 10_000;
+/// Largest |slope| in degrees, the angle of [`MAX_ABS_GRADE_PCT`] (atan 1 = 45°).
+pub const MAX_ABS_SLOPE_DEG: f64 = 45.0;
 
 /// Unit of a speed column.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -75,6 +77,90 @@ impl SpeedUnit {
                 MAX_SPEED_KMH / 3.6
             ),
             SpeedUnit::KilometresPerHour => format!("a speed in [0, {MAX_SPEED_KMH}] km/h"),
+        }
+    }
+}
+
+/// Which road profile a cycle carries.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ProfileKind {
+    /// `altitude_m`: altitude in m.
+    AltitudeM,
+    /// `grade_pct`: grade in percent.
+    GradePct,
+}
+
+impl ProfileKind {
+    /// Column name.
+    pub fn column(self) -> &'static str {
+        match self {
+            ProfileKind::AltitudeM => "altitude_m",
+            ProfileKind::GradePct => "grade_pct",
+        }
+    }
+}
+
+/// Unit of a road profile column as a file writes it. A cycle keeps the
+/// altitude in m and the grade (rise over run) in percent ([`ProfileKind`]);
+/// [`ProfileUnit::to_stored`] converts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ProfileUnit {
+    /// Altitude in m.
+    Metres,
+    /// Grade in percent, 100 · rise / run.
+    Percent,
+    /// Grade as a fraction, rise / run (FASTSim's convention).
+    Fraction,
+    /// Slope angle θ in degrees (SUMO's convention); grade = tan θ.
+    Degrees,
+}
+
+impl ProfileUnit {
+    /// The profile the cycle keeps.
+    pub fn kind(self) -> ProfileKind {
+        match self {
+            ProfileUnit::Metres => ProfileKind::AltitudeM,
+            _ => ProfileKind::GradePct,
+        }
+    }
+
+    /// The value in the unit of [`ProfileUnit::kind`]: metres and percent as
+    /// they are, 100 · g for a fraction g, 100 · tan θ for a slope θ in degrees.
+    pub fn to_stored(self, x: f64) -> f64 {
+        match self {
+            ProfileUnit::Metres | ProfileUnit::Percent => x,
+            ProfileUnit::Fraction => 100.0 * x,
+            ProfileUnit::Degrees => 100.0 * x.to_radians().tan(),
+        }
+    }
+
+    /// Accepted range in this unit.
+    pub(super) fn range(self) -> (f64, f64) {
+        match self {
+            ProfileUnit::Metres => ALTITUDE_RANGE_M,
+            ProfileUnit::Percent => (-MAX_ABS_GRADE_PCT, MAX_ABS_GRADE_PCT),
+            ProfileUnit::Fraction => (-MAX_ABS_GRADE_PCT / 100.0, MAX_ABS_GRADE_PCT / 100.0),
+            ProfileUnit::Degrees => (-MAX_ABS_SLOPE_DEG, MAX_ABS_SLOPE_DEG),
+        }
+    }
+
+    /// What a value of this unit must be, for error messages.
+    pub(super) fn expected(self) -> String {
+        let (lo, hi) = self.range();
+        match self {
+            ProfileUnit::Metres => {
+                format!("an altitude in [{lo}, {hi}] m (roads lie between -430 m and about 5800 m)")
+            }
+            ProfileUnit::Percent => {
+                format!("a grade in [{lo}, {hi}] % (the steepest streets are about 35 %)")
+            }
+            ProfileUnit::Fraction => format!(
+                "a grade in [{lo}, {hi}] as a fraction rise/run (the steepest streets are \
+                 about 0.35)"
+            ),
+            ProfileUnit::Degrees => format!(
+                "a slope in [{lo}, {hi}] degrees (the steepest streets are about 19 degrees)"
+            ),
         }
     }
 }

@@ -3,8 +3,10 @@
 //! A valid cycle has [`MIN_SAMPLES`] to [`MAX_SAMPLES`] samples; strictly
 //! increasing time with |t| ≤ [`MAX_ABS_TIME_S`], steps t_i − t_{i−1} ≤
 //! [`MAX_TIME_STEP_S`] and t_last − t_first ≤ [`MAX_DURATION_S`]; speed in
-//! [0, [`MAX_SPEED_KMH`]] km/h; altitude in [`ALTITUDE_RANGE_M`] or
-//! |grade| ≤ [`MAX_ABS_GRADE_PCT`] %; between consecutive samples
+//! [0, [`MAX_SPEED_KMH`]] km/h; altitude in
+//! [`ALTITUDE_RANGE_M`](super::ALTITUDE_RANGE_M) or |grade| ≤
+//! [`MAX_ABS_GRADE_PCT`](super::MAX_ABS_GRADE_PCT) % (or the same grade as a
+//! fraction or a slope angle, see [`ProfileUnit`]); between consecutive samples
 //! |a| = |v_i − v_{i−1}| / (t_i − t_{i−1}) ≤ [`MAX_ACCEL_MPS2`]. NaN and
 //! infinities are refused everywhere. Checks run sample by sample, so the
 //! first error in file order is the one reported. Values in messages are in
@@ -17,38 +19,32 @@
 
 use super::error::{CycleError, Location};
 use super::units::{
-    SpeedUnit, ALTITUDE_RANGE_M, MAX_ABS_GRADE_PCT, MAX_ABS_TIME_S, MAX_ACCEL_MPS2, MAX_DURATION_S,
-    MAX_SAMPLES, MAX_SPEED_KMH, MAX_TIME_STEP_S, MIN_DISTANCE_M, MIN_SAMPLES,
+    SpeedUnit, MAX_ABS_TIME_S, MAX_ACCEL_MPS2, MAX_DURATION_S, MAX_SAMPLES, MAX_SPEED_KMH,
+    MAX_TIME_STEP_S, MIN_DISTANCE_M, MIN_SAMPLES,
 };
 
 /// Slack on the range limits so values written at a limit read back as valid.
 const SLACK: f64 = 1e-9;
 
-/// Which road profile column a cycle carries.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ProfileKind {
-    /// `altitude_m`: altitude in m.
-    AltitudeM,
-    /// `grade_pct`: grade in percent.
-    GradePct,
-}
+pub use super::units::{ProfileKind, ProfileUnit};
 
-impl ProfileKind {
-    /// Column name.
-    pub fn column(self) -> &'static str {
-        match self {
-            ProfileKind::AltitudeM => "altitude_m",
-            ProfileKind::GradePct => "grade_pct",
-        }
-    }
-}
-
-/// Borrowed columns to validate, in the units of their columns.
+/// Borrowed columns to validate, in the units of their columns, with the
+/// names their file gives them (for the messages).
 pub(crate) struct Columns<'a> {
     pub time_s: &'a [f64],
+    pub time_name: &'static str,
     pub speed: &'a [f64],
     pub speed_unit: SpeedUnit,
-    pub profile: Option<(ProfileKind, &'a [f64])>,
+    pub speed_name: &'static str,
+    pub profile: Option<Profile<'a>>,
+}
+
+/// A road profile column to validate.
+#[derive(Clone, Copy)]
+pub(crate) struct Profile<'a> {
+    pub unit: ProfileUnit,
+    pub name: &'static str,
+    pub values: &'a [f64],
 }
 
 /// Validates `cols`; `at(i)` gives the location of sample `i` (for `i` past the
@@ -61,7 +57,7 @@ pub(crate) fn validate(cols: &Columns, at: &dyn Fn(usize) -> Location) -> Result
         });
     }
     for i in 0..n {
-        check_time(cols.time_s, i, at)?;
+        check_time(cols, i, at)?;
         check_speed(cols, i, at)?;
         check_accel(cols, i, at)?;
         check_profile(cols, i, at)?;
@@ -114,7 +110,8 @@ fn invalid(
     }
 }
 
-fn check_time(time: &[f64], i: usize, at: &dyn Fn(usize) -> Location) -> Result<(), CycleError> {
+fn check_time(cols: &Columns, i: usize, at: &dyn Fn(usize) -> Location) -> Result<(), CycleError> {
+    let (time, column) = (cols.time_s, cols.time_name);
     let t = time[i];
     let problem = if !t.is_finite() {
         "is not finite"
@@ -125,7 +122,7 @@ fn check_time(time: &[f64], i: usize, at: &dyn Fn(usize) -> Location) -> Result<
     };
     if !problem.is_empty() {
         let expected = format!("a time in [-{MAX_ABS_TIME_S:e}, {MAX_ABS_TIME_S:e}] s");
-        return Err(invalid(at(i), "time_s", t, problem, expected));
+        return Err(invalid(at(i), column, t, problem, expected));
     }
     if i == 0 {
         return Ok(());
@@ -134,6 +131,7 @@ fn check_time(time: &[f64], i: usize, at: &dyn Fn(usize) -> Location) -> Result<
     if t <= previous_s {
         return Err(CycleError::TimeNotIncreasing {
             at: at(i),
+            column,
             time_s: t,
             previous_s,
         });
@@ -141,6 +139,7 @@ fn check_time(time: &[f64], i: usize, at: &dyn Fn(usize) -> Location) -> Result<
     if t - previous_s > MAX_TIME_STEP_S + SLACK {
         return Err(CycleError::TimeStep {
             at: at(i),
+            column,
             time_prev_s: previous_s,
             time_s: t,
         });
@@ -149,6 +148,7 @@ fn check_time(time: &[f64], i: usize, at: &dyn Fn(usize) -> Location) -> Result<
     if duration_s > MAX_DURATION_S + SLACK {
         return Err(CycleError::TooLong {
             at: at(i),
+            column,
             time_s: t,
             duration_s,
         });
@@ -171,7 +171,7 @@ fn check_speed(cols: &Columns, i: usize, at: &dyn Fn(usize) -> Location) -> Resu
     };
     Err(invalid(
         at(i),
-        unit.column(),
+        cols.speed_name,
         v,
         problem,
         unit.expected_range(),
@@ -191,6 +191,7 @@ fn check_accel(cols: &Columns, i: usize, at: &dyn Fn(usize) -> Location) -> Resu
     }
     Err(CycleError::Acceleration {
         at: at(i),
+        column: cols.speed_name,
         unit,
         time_prev_s: t0,
         time_s: t1,
@@ -205,26 +206,11 @@ fn check_profile(
     i: usize,
     at: &dyn Fn(usize) -> Location,
 ) -> Result<(), CycleError> {
-    let Some((kind, values)) = cols.profile else {
+    let Some(p) = cols.profile else {
         return Ok(());
     };
-    let x = values[i];
-    let ((lo, hi), expected) = match kind {
-        ProfileKind::AltitudeM => (
-            ALTITUDE_RANGE_M,
-            format!(
-                "an altitude in [{}, {}] m (roads lie between -430 m and about 5800 m)",
-                ALTITUDE_RANGE_M.0, ALTITUDE_RANGE_M.1
-            ),
-        ),
-        ProfileKind::GradePct => (
-            (-MAX_ABS_GRADE_PCT, MAX_ABS_GRADE_PCT),
-            format!(
-                "a grade in [-{MAX_ABS_GRADE_PCT}, {MAX_ABS_GRADE_PCT}] % \
-                 (the steepest streets are about 35 %)"
-            ),
-        ),
-    };
+    let x = p.values[i];
+    let (lo, hi) = p.unit.range();
     let problem = if !x.is_finite() {
         "is not finite"
     } else if !(lo - SLACK..=hi + SLACK).contains(&x) {
@@ -232,5 +218,5 @@ fn check_profile(
     } else {
         return Ok(());
     };
-    Err(invalid(at(i), kind.column(), x, problem, expected))
+    Err(invalid(at(i), p.name, x, problem, p.unit.expected()))
 }

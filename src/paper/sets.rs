@@ -78,7 +78,7 @@ pub fn run_set(
     settings: &Settings,
     set: &MissionSet,
 ) -> Result<SetRun, PaperError> {
-    let inputs = collect_inputs(std::slice::from_ref(&set.dir))?;
+    let inputs = collect_inputs(std::slice::from_ref(&set.dir))?.missions;
     let results: Vec<_> = inputs
         .par_iter()
         .map(|m| (m.id.clone(), one(params, settings, &m.path)))

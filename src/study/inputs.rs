@@ -3,7 +3,7 @@
 
 use super::{io_err, StudyError};
 use crate::cycle::index::parse_index_lines;
-use crate::cycle::INDEX_FILE;
+use crate::cycle::{folder_entry, CYCLE_EXTENSIONS, INDEX_FILE};
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -30,16 +30,28 @@ pub(super) fn check_id(id: &str) -> Result<(), String> {
     Ok(())
 }
 
+/// A file or folder of a folder input that is not read, and why.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Skipped {
+    /// The path.
+    pub path: PathBuf,
+    /// Why it is not a mission.
+    pub reason: String,
+}
+
+/// The missions of a study's inputs and what their folders hold besides.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Inputs {
+    /// The missions, sorted by id.
+    pub missions: Vec<MissionInput>,
+    /// Entries of folder inputs that are not read, by path.
+    pub skipped: Vec<Skipped>,
+}
+
 fn stem(path: &Path) -> Option<String> {
     path.file_stem()
         .and_then(|s| s.to_str())
         .map(str::to_string)
-}
-
-fn is_csv(path: &Path) -> bool {
-    path.extension()
-        .and_then(|e| e.to_str())
-        .is_some_and(|e| e.eq_ignore_ascii_case("csv"))
 }
 
 /// Missions of an `index.csv` ([`crate::cycle::index`]): column
@@ -100,13 +112,17 @@ fn check_inside(dir: &Path, file: &Path) -> Result<(), StudyError> {
 }
 
 /// The missions of the inputs, sorted by id: cycle files, folders (every
-/// `*.csv` in it except `index.csv`) or `index.csv` files. The same file
-/// given twice counts once; two files with the same stem are an error.
-pub fn collect_inputs(paths: &[PathBuf]) -> Result<Vec<MissionInput>, StudyError> {
+/// cycle file in it, see [`folder_entry`], except `index.csv`; the other
+/// entries are listed in [`Inputs::skipped`]) or `index.csv` files. The same
+/// file given twice counts once; two files with the same stem are an error.
+pub fn collect_inputs(paths: &[PathBuf]) -> Result<Inputs, StudyError> {
     let mut all = Vec::new();
+    let mut skipped = Vec::new();
     for p in paths {
         if p.is_dir() {
-            all.extend(folder_inputs(p)?);
+            let (missions, rest) = folder_inputs(p)?;
+            all.extend(missions);
+            skipped.extend(rest);
         } else if p.file_name().and_then(|n| n.to_str()) == Some(INDEX_FILE) {
             all.extend(read_index(p)?);
         } else if p.exists() {
@@ -145,35 +161,65 @@ pub fn collect_inputs(paths: &[PathBuf]) -> Result<Vec<MissionInput>, StudyError
         out.push(m);
     }
     if out.is_empty() {
-        return Err(StudyError::NoInputs);
+        return Err(StudyError::NoInputs { skipped });
     }
-    Ok(out)
+    skipped.sort_by(|a, b| a.path.cmp(&b.path));
+    Ok(Inputs {
+        missions: out,
+        skipped,
+    })
 }
 
-/// Every `*.csv` file of a folder but its `index.csv`, by file name; a link
-/// to a file outside the folder is refused ([`check_inside`]).
-fn folder_inputs(dir: &Path) -> Result<Vec<MissionInput>, StudyError> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+/// The cycle files of a folder (by file name) and its other entries; a
+/// link to a file outside the folder is refused ([`check_inside`]).
+fn folder_inputs(dir: &Path) -> Result<(Vec<MissionInput>, Vec<Skipped>), StudyError> {
+    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
         .map_err(io_err(dir))?
         .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|f| is_csv(f))
-        .filter(|f| f.file_name().and_then(|n| n.to_str()) != Some(INDEX_FILE))
         .collect();
-    files.sort();
-    for f in &files {
-        check_inside(dir, f)?;
+    entries.sort();
+    for path in entries.iter().filter(|p| has_cycle_extension(p)) {
+        check_inside(dir, path)?;
     }
-    files.retain(|f| f.is_file());
-    files
-        .into_iter()
-        .map(|f| {
-            let id = stem(&f).ok_or_else(|| StudyError::Index {
-                path: f.display().to_string(),
-                reason: "the file name is not valid UTF-8".into(),
-            })?;
-            Ok(MissionInput { id, path: f })
-        })
-        .collect()
+    let mut missions = Vec::new();
+    let mut skipped = Vec::new();
+    for path in entries {
+        match folder_mission(&path) {
+            Ok(m) => missions.push(m),
+            Err(reason) => skipped.push(Skipped { path, reason }),
+        }
+    }
+    Ok((missions, skipped))
+}
+
+/// Whether a path ends in one of the [`CYCLE_EXTENSIONS`] and is not an index.
+fn has_cycle_extension(path: &Path) -> bool {
+    let ext = path.extension().and_then(|e| e.to_str());
+    let is_index = path.file_name().and_then(|n| n.to_str()) == Some(INDEX_FILE);
+    !is_index && ext.is_some_and(|e| CYCLE_EXTENSIONS.contains(&e.to_ascii_lowercase().as_str()))
+}
+
+/// The mission of one entry of a folder, or why it is none.
+fn folder_mission(path: &Path) -> Result<MissionInput, String> {
+    let name = path.file_name().and_then(|n| n.to_str());
+    if path.is_dir() {
+        return Err("a folder (folders are not searched recursively)".into());
+    }
+    if name == Some(INDEX_FILE) {
+        return Err(format!(
+            "the folder's {INDEX_FILE} (give it as an input to evaluate the missions it lists)"
+        ));
+    }
+    if !path.is_file() {
+        return Err("not a regular file".into());
+    }
+    folder_entry(path)?;
+    let id = stem(path).ok_or("the file name is not valid UTF-8")?;
+    check_id(&id)?;
+    Ok(MissionInput {
+        id,
+        path: path.to_path_buf(),
+    })
 }
 
 /// The family of a mission: the metadata value `network`, else `family`
@@ -207,6 +253,43 @@ mod tests {
         for bad in ["", ".hidden", "a/b", "a\\b"] {
             assert!(check_id(bad).is_err(), "{bad}");
         }
+    }
+
+    #[test]
+    fn a_folder_reads_csv_and_fcd_files_and_lists_the_rest_with_the_reason() {
+        let dir = tempfile::tempdir().unwrap();
+        let write = |name: &str, text: &str| std::fs::write(dir.path().join(name), text).unwrap();
+        write("a.csv", "time_s,speed_mps\n0,0\n1,1\n");
+        write(
+            "b.fcd.xml",
+            "<?xml version=\"1.0\"?>\n<fcd-export>\n</fcd-export>\n",
+        );
+        write(
+            "net.net.xml",
+            "<?xml version=\"1.0\"?>\n<net version=\"1.20\">\n</net>\n",
+        );
+        write("notes.txt", "x");
+        write(".hidden.csv", "x");
+        write(INDEX_FILE, "mission_id\na\n");
+        std::fs::create_dir(dir.path().join("sub")).unwrap();
+        let inputs = collect_inputs(&[dir.path().to_path_buf()]).unwrap();
+        let ids: Vec<&str> = inputs.missions.iter().map(|m| m.id.as_str()).collect();
+        assert_eq!(ids, ["a", "b.fcd"]);
+        let skipped: Vec<(String, &str)> = inputs
+            .skipped
+            .iter()
+            .map(|s| {
+                let name = s.path.file_name().unwrap().to_string_lossy().into_owned();
+                (name, s.reason.as_str())
+            })
+            .collect();
+        assert_eq!(skipped.len(), 5, "{skipped:?}");
+        let reason = |n: &str| skipped.iter().find(|(name, _)| name == n).unwrap().1;
+        assert!(reason(".hidden.csv").contains("cannot name a file"));
+        assert!(reason(INDEX_FILE).contains("give it as an input"));
+        assert!(reason("net.net.xml").contains("root element is <net>"));
+        assert!(reason("notes.txt").contains("extension `.txt` is not a cycle format"));
+        assert!(reason("sub").contains("not searched recursively"));
     }
 
     #[test]

@@ -77,6 +77,9 @@ pub struct Manifest {
     /// manifests of older versions.
     #[serde(default)]
     pub all_missions_fnv1a64: Option<String>,
+    /// The vehicle read from FCD exports (`--vehicle-id`), if one was given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vehicle_id: Option<String>,
 }
 
 /// The parts of a [`Manifest`] that make two studies one: shards with the
@@ -93,6 +96,8 @@ pub struct Identity<'a> {
     pub params: &'a serde_json::Value,
     /// The files of the vehicle parameters.
     pub vehicle: &'a VehicleSource,
+    /// The vehicle read from FCD exports.
+    pub vehicle_id: Option<&'a str>,
 }
 
 impl PartialEq for Identity<'_> {
@@ -101,6 +106,7 @@ impl PartialEq for Identity<'_> {
             && self.settings == other.settings
             && self.params == other.params
             && self.vehicle.same_content(other.vehicle)
+            && self.vehicle_id == other.vehicle_id
     }
 }
 
@@ -143,6 +149,7 @@ impl Manifest {
             seeds,
             missions_total: all.len(),
             all_missions_fnv1a64: Some(fnv1a64_hex(ids.as_bytes())),
+            vehicle_id: None,
         }
     }
 
@@ -168,6 +175,7 @@ impl Manifest {
             settings: &self.settings,
             params: &self.params,
             vehicle: &self.vehicle,
+            vehicle_id: self.vehicle_id.as_deref(),
         }
     }
 
@@ -185,6 +193,8 @@ impl Manifest {
             return Some(files);
         } else if old.params != self.params {
             "vehicle parameter set (--vehicle)"
+        } else if old.vehicle_id != self.vehicle_id {
+            "FCD vehicle (--vehicle-id)"
         } else {
             return None;
         };
@@ -204,6 +214,8 @@ impl Identity<'_> {
             Some("vehicle file or maps (--vehicle; their SHA-256 differ)")
         } else if self.params != other.params {
             Some("vehicle parameter set (--vehicle)")
+        } else if self.vehicle_id != other.vehicle_id {
+            Some("FCD vehicle (--vehicle-id)")
         } else {
             None
         }
@@ -311,6 +323,15 @@ mod tests {
         assert_eq!(m.identity(), other.identity());
         other.archs = vec![Arch::Series];
         assert_ne!(m.identity(), other.identity());
+        let mut fcd = m.clone();
+        fcd.vehicle_id = Some("veh1".into());
+        assert_eq!(
+            m.resume_mismatch(&fcd).as_deref(),
+            Some("FCD vehicle (--vehicle-id)")
+        );
+        assert_eq!(m.identity().mismatch(&fcd.identity()), Some("FCD vehicle (--vehicle-id)"));
+        assert_ne!(m.identity(), fcd.identity());
+        assert!(!m.to_json().contains("vehicle_id") && fcd.to_json().contains("\"veh1\""));
         let back: Manifest = serde_json::from_str(&m.to_json()).unwrap();
         assert_eq!(back.identity(), m.identity());
     }

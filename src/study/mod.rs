@@ -51,7 +51,7 @@ pub mod sources;
 pub use crate::cycle::INDEX_FILE;
 pub use crate::fsutil::{fnv1a64, fnv1a64_hex};
 pub use dir::{front_file_name, StudyDir};
-pub use inputs::{collect_inputs, read_index, MissionInput};
+pub use inputs::{collect_inputs, read_index, Inputs, MissionInput, Skipped};
 pub use lock::{LockHolder, StudyLock, LOCK_FILE};
 pub use manifest::{GridSizes, Identity, Manifest, ManifestInput};
 pub use results::{read_result_set, MissingRow, NoRow, ResultSet};
@@ -117,8 +117,14 @@ pub enum StudyError {
         folder: String,
     },
     /// No input mission.
-    #[error("no cycle files found in the inputs")]
-    NoInputs,
+    #[error(
+        "no cycle files found in the inputs{}",
+        skipped_list(.skipped)
+    )]
+    NoInputs {
+        /// What the folders held instead.
+        skipped: Vec<inputs::Skipped>,
+    },
     /// The output folder already holds results.
     #[error("{path} already holds results ({what}); use --resume to continue that study or choose another output folder")]
     OutputNotEmpty {
@@ -191,6 +197,18 @@ pub enum StudyError {
         /// The cause.
         reason: String,
     },
+}
+
+/// `; skipped: a (why), b (why)` for the message of [`StudyError::NoInputs`].
+fn skipped_list(skipped: &[inputs::Skipped]) -> String {
+    if skipped.is_empty() {
+        return String::new();
+    }
+    let items: Vec<String> = skipped
+        .iter()
+        .map(|s| format!("{} ({})", s.path.display(), s.reason))
+        .collect();
+    format!("; skipped: {}", items.join(", "))
 }
 
 fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> StudyError + '_ {

@@ -12,7 +12,7 @@ use super::rows::{
 use super::shard::Shard;
 use super::sources::VehicleSource;
 use super::{write_atomic, StudyError};
-use crate::cycle::{Cycle, CycleError, MAX_FILE_BYTES};
+use crate::cycle::{read_cycle_from, Cycle, CycleError, ReadOptions, MAX_FILE_BYTES};
 use crate::evaluate::{evaluate_mission, Settings};
 use crate::fsutil::fnv1a64_hex;
 use crate::mission::Mission;
@@ -43,6 +43,8 @@ pub struct StudyConfig {
     pub shard: Shard,
     /// Worker threads (0: one per core).
     pub threads: usize,
+    /// How cycle files are read (the vehicle of FCD exports).
+    pub read: ReadOptions,
 }
 
 /// Progress events (for a progress bar or log lines).
@@ -63,6 +65,8 @@ pub enum Progress<'a> {
         error: Option<&'a str>,
         /// Wall time, s.
         wall_s: f64,
+        /// What of its cycle file was not read.
+        warnings: &'a [String],
     },
 }
 
@@ -90,6 +94,8 @@ pub struct MissionOutput {
     pub fronts: Vec<(Arch, String)>,
     /// Fronts (for plots).
     pub front_data: Vec<(Arch, Front)>,
+    /// What of the cycle file was not read.
+    pub warnings: Vec<String>,
 }
 
 /// The family of a mission: metadata `network`, else `family`, else the
@@ -98,18 +104,21 @@ pub fn family_of(cycle: &Cycle, path: &Path) -> String {
     family_from(|k| cycle.metadata_value(k).map(str::to_string), path)
 }
 
-/// Evaluates one mission: reads the cycle, builds the mission, runs the
-/// base vehicle and every hybrid. The error is a message for `failures.csv`.
+/// Evaluates one mission: reads the cycle (any format, see
+/// [`crate::cycle::read_cycle`]), builds the mission, runs the base vehicle
+/// and every hybrid. The error is a message for `failures.csv`.
 pub fn evaluate_input(
     input: &MissionInput,
     params: &VehicleParams,
     archs: &[Arch],
     settings: &Settings,
+    read: &ReadOptions,
 ) -> Result<MissionOutput, String> {
     let bytes = read_bounded(&input.path)?;
     let hash = fnv1a64_hex(&bytes);
-    let mut cycle = Cycle::from_reader(&input.path.display().to_string(), bytes.as_slice())
+    let read = read_cycle_from(&input.path.display().to_string(), bytes.as_slice(), read)
         .map_err(|e| e.to_string())?;
+    let mut cycle = read.cycle;
     cycle.name = input.id.clone();
     let mission = Mission::from_cycle(&cycle, &settings.grade()).map_err(|e| e.to_string())?;
     let result = evaluate_mission(params, &mission, archs, settings).map_err(|e| e.to_string())?;
@@ -120,6 +129,7 @@ pub fn evaluate_input(
         rows: Vec::new(),
         fronts: Vec::new(),
         front_data: Vec::new(),
+        warnings: read.warnings.iter().map(ToString::to_string).collect(),
     };
     for r in result.archs {
         out.rows.push(StudyRow {
@@ -161,8 +171,9 @@ fn evaluate_isolated(
     params: &VehicleParams,
     archs: &[Arch],
     settings: &Settings,
+    read: &ReadOptions,
 ) -> Result<MissionOutput, String> {
-    isolated(|| evaluate_input(input, params, archs, settings))
+    isolated(|| evaluate_input(input, params, archs, settings, read))
 }
 
 /// Runs `job`; a panic in it becomes an error message instead of unwinding
@@ -219,7 +230,7 @@ pub fn run_study(
     dir.prepare(cfg.resume)?;
     let selected = cfg.shard.select(inputs);
     let vehicle = VehicleSource::of(cfg.vehicle_file.as_deref(), &cfg.params)?;
-    let manifest = Manifest::new(
+    let mut manifest = Manifest::new(
         &cfg.archs,
         cfg.shard,
         &cfg.settings,
@@ -227,6 +238,7 @@ pub fn run_study(
         vehicle,
         inputs,
     );
+    manifest.vehicle_id = cfg.read.vehicle_id.clone();
     if cfg.resume {
         check_resumable(&dir, &manifest)?;
     }
@@ -253,8 +265,12 @@ pub fn run_study(
         todo.par_iter()
             .map(|m| {
                 let t0 = Instant::now();
-                let r = evaluate_isolated(m, &cfg.params, &cfg.archs, &cfg.settings)
-                    .and_then(|out| write_mission(&dir, &m.id, &out).map_err(|e| e.to_string()));
+                let mut warnings = Vec::new();
+                let r = evaluate_isolated(m, &cfg.params, &cfg.archs, &cfg.settings, &cfg.read)
+                    .and_then(|out| {
+                        warnings = out.warnings.clone();
+                        write_mission(&dir, &m.id, &out).map_err(|e| e.to_string())
+                    });
                 if r.is_err() {
                     // A stale result of an earlier input must not survive a failure.
                     let _ = std::fs::remove_file(dir.row_file(&m.id));
@@ -268,6 +284,7 @@ pub fn run_study(
                     id: &m.id,
                     error: fail.as_ref().map(|f| f.reason.as_str()),
                     wall_s: t0.elapsed().as_secs_f64(),
+                    warnings: &warnings,
                 });
                 fail.map_or(Ok(()), Err)
             })
