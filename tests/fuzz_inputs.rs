@@ -1,20 +1,22 @@
-//! Property-based fuzzing of the input readers: the cycle reader (random
-//! bytes and near-valid CSVs), the vehicle TOML loader (perturbed keys,
-//! values and lengths) and the measured-map reader (perturbed grids).
+//! Property-based fuzzing of the input readers: the cycle readers (random
+//! bytes and near-valid CSVs in h2hev's and FASTSim's headers, SUMO FCD
+//! exports and emissionsDrivingCycle timelines), the vehicle TOML loader
+//! (perturbed keys, values and lengths) and the measured-map reader
+//! (perturbed grids).
 //!
 //! Each input must give either a valid result, which is then carried on
 //! (cycle → mission → base simulation, parameters → base simulation) and
 //! must stay finite and non-negative, or an error naming the file and the
 //! line or the key. No input may panic, and none may allocate more than
 //! [`ALLOC_BOUND`] bytes above what was live when it started (counted per
-//! thread by the allocator below). 13 000 inputs in all; the case counts are
+//! thread by the allocator below). 14 800 inputs in all; the case counts are
 //! the `cases` of each harness.
 
 mod alloc_count;
 
 use std::path::Path;
 
-use h2hev::cycle::{Cycle, GradeOptions};
+use h2hev::cycle::{read_cycle_from, Cycle, CycleError, GradeOptions, ReadOptions};
 use h2hev::evaluate::{evaluate_arch, Settings};
 use h2hev::maps::Map2d;
 use h2hev::mission::Mission;
@@ -26,6 +28,7 @@ use proptest::prelude::*;
 const ALLOC_BOUND: usize = 64 << 20;
 
 const CYCLE: &str = "fuzz/cycle.csv";
+const FCD: &str = "fuzz/fcd.xml";
 const VEHICLE: &str = "fuzz/vehicle.toml";
 
 /// Values that stress a number parser or a range check.
@@ -44,16 +47,33 @@ fn bounded<T>(what: &str, f: impl FnOnce() -> T) -> T {
     out
 }
 
+/// Messages about a whole file rather than one of its lines.
+const WHOLE_FILE: [&str; 5] = [
+    "no header",
+    "more than",
+    "holds no <vehicle>",
+    "choose one with --vehicle-id",
+    "no vehicle `",
+];
+
+/// Reads `bytes` as a cycle of any format (as the commands do).
+fn read_any(name: &str, bytes: &[u8], vehicle_id: Option<&str>) -> Result<Cycle, CycleError> {
+    let opts = ReadOptions {
+        vehicle_id: vehicle_id.map(str::to_string),
+    };
+    read_cycle_from(name, bytes, &opts).map(|r| r.cycle)
+}
+
 /// A read cycle must be valid and carry on to a mission and a base
 /// simulation with finite, non-negative totals; an error must name the
-/// file (and the line, when it is about a line).
-fn check_cycle(result: Result<Cycle, h2hev::cycle::CycleError>) {
+/// file `name` (and the line, when it is about a line).
+fn check_cycle(name: &str, result: Result<Cycle, CycleError>) {
     let c = match result {
         Ok(c) => c,
         Err(e) => {
             let msg = e.to_string();
-            assert!(msg.contains(CYCLE), "no file in: {msg}");
-            let whole_file = msg.contains("no header") || msg.contains("more than");
+            assert!(msg.contains(name), "no file in: {msg}");
+            let whole_file = WHOLE_FILE.iter().any(|w| msg.contains(w));
             assert!(whole_file || msg.contains(" line "), "no line in: {msg}");
             return;
         }
@@ -221,6 +241,7 @@ proptest! {
     fn random_bytes_never_crash_the_cycle_reader(
         prefix in prop::sample::select(vec![
             "", "time_s,speed_mps\n", "time_s,speed_kmh,altitude_m\n", "time_s,speed_mps,grade_pct\n",
+            "cycSecs,cycMps,cycGrade,cycRoadType\n", "time_seconds,speed_meters_per_second,grade\n",
         ]),
         body in prop_oneof![
             prop::collection::vec(csvish_byte(), 0..600),
@@ -229,7 +250,7 @@ proptest! {
     ) {
         let mut bytes = prefix.as_bytes().to_vec();
         bytes.extend(body);
-        bounded("cycle bytes", || check_cycle(Cycle::from_reader(CYCLE, bytes.as_slice())));
+        bounded("cycle bytes", || check_cycle(CYCLE, read_any(CYCLE, &bytes, None)));
     }
 }
 
@@ -248,7 +269,189 @@ proptest! {
             mutate(&mut lines, m);
         }
         let bytes = to_bytes(&lines, ending, bad_byte);
-        bounded("near-valid cycle", || check_cycle(Cycle::from_reader(CYCLE, bytes.as_slice())));
+        bounded("near-valid cycle", || check_cycle(CYCLE, read_any(CYCLE, &bytes, None)));
+    }
+}
+
+/// A drivable FCD export as lines: 1 to 3 vehicles over 2 to 30 timesteps,
+/// each with `z`, `slope` or neither, and the id of one of them.
+fn fcd_lines() -> impl Strategy<Value = (Vec<String>, String)> {
+    let steps = prop::collection::vec((0.2f64..2.0, -2.0f64..2.0, -1.0f64..1.0), 2..30);
+    (steps, 1usize..4, 0u8..3, 0.0f64..20.0).prop_map(|(steps, n, profile, v0)| {
+        let mut lines = vec![
+            "<?xml version=\"1.0\" encoding=\"UTF-8\"?>".to_string(),
+            "<fcd-export>".to_string(),
+        ];
+        let (mut t, mut v, mut z) = (0.0, v0, 300.0);
+        for (dt, a, dz) in steps {
+            lines.push(format!("<timestep time=\"{t:.2}\">"));
+            for k in 0..n {
+                let profile = match profile {
+                    0 => format!(" z=\"{:.2}\" slope=\"0.5\"", z + k as f64),
+                    1 => format!(" slope=\"{:.2}\"", dz * 5.0),
+                    _ => String::new(),
+                };
+                lines.push(format!(
+                    "<vehicle id=\"v{k}\" x=\"1\" y=\"2\" angle=\"90\" speed=\"{v:.2}\"{profile}/>"
+                ));
+            }
+            lines.push("</timestep>".to_string());
+            t += dt;
+            v = (v + a * dt).clamp(0.0, 40.0);
+            z += dz;
+        }
+        lines.push("</fcd-export>".to_string());
+        (lines, format!("v{}", n - 1))
+    })
+}
+
+/// Stray lines for XML.
+const XML_STRAY: [&str; 10] = [
+    "",
+    "<",
+    "</timestep>",
+    "<timestep time=\"1e308\">",
+    "<vehicle id=\"v0\" speed=\"nan\"/>",
+    "<vehicle speed=\"1\"/>",
+    "&bogus;",
+    "<!--",
+    "<person id=\"p\"/>",
+    "<fcd-export>",
+];
+
+/// One change to an XML line: an attribute value becomes a token, or a
+/// line is deleted, duplicated, swapped or inserted.
+#[derive(Debug, Clone)]
+enum XmlMutation {
+    Value {
+        line: usize,
+        nth: usize,
+        token: usize,
+    },
+    Lines(Mutation),
+    Stray(usize, usize),
+}
+
+fn xml_mutation() -> impl Strategy<Value = XmlMutation> {
+    let n = 0usize..200;
+    prop_oneof![
+        3 => (n.clone(), 0usize..6, 0..TOKENS.len())
+            .prop_map(|(line, nth, token)| XmlMutation::Value { line, nth, token }),
+        2 => mutation().prop_map(XmlMutation::Lines),
+        1 => (n, 0..XML_STRAY.len()).prop_map(|(a, s)| XmlMutation::Stray(a, s)),
+    ]
+}
+
+fn mutate_xml(lines: &mut Vec<String>, m: &XmlMutation) {
+    match m {
+        XmlMutation::Value { line, nth, token } => {
+            let i = line % lines.len().max(1);
+            let Some(l) = lines.get_mut(i) else { return };
+            let mut parts: Vec<String> = l.split('"').map(str::to_string).collect();
+            let values = parts.len() / 2;
+            if values > 0 {
+                parts[1 + 2 * (nth % values)] = TOKENS[*token].replace('"', "&quot;");
+                *l = parts.join("\"");
+            }
+        }
+        XmlMutation::Lines(Mutation::Token { .. } | Mutation::Scale { .. }) => {}
+        XmlMutation::Lines(m) => mutate(lines, m),
+        XmlMutation::Stray(at, s) => {
+            lines.insert(at % (lines.len() + 1), XML_STRAY[*s].to_string())
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 500, ..ProptestConfig::default() })]
+
+    #[test]
+    fn near_valid_fcd_exports_are_read_or_refused_with_file_and_line(
+        (lines, last) in fcd_lines(),
+        mutations in prop::collection::vec(xml_mutation(), 0..4),
+        choose in 0u8..3,
+        bad_byte in prop::option::weighted(0.1, 0usize..4000),
+    ) {
+        let mut lines = lines;
+        for m in &mutations {
+            mutate_xml(&mut lines, m);
+        }
+        let bytes = to_bytes(&lines, 0, bad_byte);
+        let id = match choose {
+            0 => None,
+            1 => Some(last.as_str()),
+            _ => Some("v0"),
+        };
+        bounded("near-valid FCD", || check_cycle(FCD, read_any(FCD, &bytes, id)));
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 500, ..ProptestConfig::default() })]
+
+    #[test]
+    fn random_bytes_never_crash_the_fcd_reader(
+        body in prop::collection::vec(prop_oneof![
+            8 => prop::sample::select(b"<>/=\" fcdexporttimestepvehicleidspeedz0123456789.\n&;!-?".to_vec()),
+            1 => any::<u8>(),
+        ], 0..600),
+    ) {
+        let mut bytes = b"<fcd-export><timestep time=\"0\">".to_vec();
+        bytes.extend(body);
+        bounded("FCD bytes", || check_cycle(FCD, read_any(FCD, &bytes, None)));
+    }
+}
+
+/// A drivable timeline as lines: `time;speed[;acceleration[;slope]]` in
+/// m/s or km/h, with a header line stating the unit or none (m/s).
+fn timeline_lines() -> impl Strategy<Value = Vec<String>> {
+    let steps = prop::collection::vec((0.2f64..3.0, -2.5f64..2.5, -8f64..8.0), 2..40);
+    (steps, 2usize..5, 0u8..3, 0.0f64..30.0).prop_map(|(steps, width, header, v0)| {
+        let kmh = header == 2;
+        let names = [
+            "time_s",
+            if kmh { "speed_kmh" } else { "speed_mps" },
+            "acceleration",
+            "slope_deg",
+        ];
+        let mut lines = vec!["# source: fuzz".to_string()];
+        if header > 0 {
+            lines.push(names[..width].join(";"));
+        }
+        let (mut t, mut v) = (0.0, v0);
+        for (dt, a, slope) in steps {
+            let speed = if kmh { v * 3.6 } else { v };
+            let fields = [
+                format!("{t}"),
+                format!("{speed}"),
+                format!("{a}"),
+                format!("{slope}"),
+            ];
+            lines.push(fields[..width].join(";"));
+            t += dt;
+            v = (v + a * dt).clamp(0.0, 60.0);
+        }
+        lines
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 800, ..ProptestConfig::default() })]
+
+    #[test]
+    fn near_valid_timelines_are_read_or_refused_with_file_and_line(
+        lines in timeline_lines(),
+        mutations in prop::collection::vec(mutation(), 0..4),
+        ending in 0u8..3,
+    ) {
+        // `mutate` edits `,`-separated fields: mutate in commas, write in `;`.
+        let mut lines: Vec<String> = lines.iter().map(|l| l.replace(';', ",")).collect();
+        for m in &mutations {
+            mutate(&mut lines, m);
+        }
+        let lines: Vec<String> = lines.iter().map(|l| l.replace(',', ";")).collect();
+        let bytes = to_bytes(&lines, ending, None);
+        bounded("near-valid timeline", || check_cycle(CYCLE, read_any(CYCLE, &bytes, None)));
     }
 }
 

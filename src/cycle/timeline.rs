@@ -130,8 +130,8 @@ pub(super) fn parse(source_name: &str, text: &str) -> Result<ParsedTimeline, Cyc
     Ok(ParsedTimeline { cycle, warnings })
 }
 
-/// The columns from the first line: a header when a field is not a number,
-/// else SUMO's defaults (m/s).
+/// The columns from the first line: a header when its first field is not a
+/// number, else SUMO's defaults (m/s).
 fn head(at: &Location, fields: &[&str]) -> Result<Columns, CycleError> {
     if fields.len() < 2 {
         let found = fields.len();
@@ -141,7 +141,7 @@ fn head(at: &Location, fields: &[&str]) -> Result<Columns, CycleError> {
         });
     }
     let names: Vec<String> = fields.iter().map(|f| f.to_string()).collect();
-    if fields.iter().all(|f| f.parse::<f64>().is_ok()) {
+    if fields[0].parse::<f64>().is_ok() {
         return Ok(Columns {
             width: fields.len(),
             speed_unit: SpeedUnit::MetresPerSecond,
@@ -249,7 +249,7 @@ fn warnings(source_name: &str, c: &Columns) -> Vec<ReadWarning> {
             false => format!("number {}", col + 1),
         };
         let reason = match col {
-            2 => "the acceleration is computed from the speed (emissionsDrivingCycle --compute-a)",
+            2 => "h2hev computes the acceleration from the speed, as emissionsDrivingCycle --compute-a does",
             _ => "a timeline has at most four columns: time;speed;acceleration;slope",
         };
         out.push(ReadWarning::IgnoredColumn {
