@@ -40,7 +40,7 @@ impl Cycle {
 
     /// Reads and validates a cycle CSV (h2hev's or FASTSim's header) from
     /// `reader`. `source_name` appears in every error message; its file stem
-    /// becomes the cycle name. At most [`MAX_FILE_BYTES`] are read, so memory
+    /// becomes the cycle name. At most [`MAX_FILE_BYTES`](super::MAX_FILE_BYTES) are read, so memory
     /// stays bounded whatever the input. The warnings about columns that are
     /// not read are dropped: files from users go through
     /// [`super::read_cycle`], which returns them.

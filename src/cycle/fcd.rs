@@ -78,6 +78,35 @@ enum Source {
     Flat,
 }
 
+impl Source {
+    /// `z` if the sample has it, else `slope`, else none.
+    fn of(used: &Used) -> Source {
+        match (&used.z, &used.slope) {
+            (Some(_), _) => Source::Altitude,
+            (None, Some(_)) => Source::Slope,
+            (None, None) => Source::Flat,
+        }
+    }
+
+    /// The profile attributes of a sample that this source does not read.
+    fn unused(self, used: &Used) -> [Option<&'static str>; 2] {
+        let (z, slope) = (used.z.is_some(), used.slope.is_some());
+        match self {
+            Source::Altitude => [slope.then_some("slope"), None],
+            Source::Slope => [z.then_some("z"), None],
+            Source::Flat => [z.then_some("z"), slope.then_some("slope")],
+        }
+    }
+}
+
+/// The attributes of a vehicle element the reader uses, as text.
+#[derive(Default)]
+struct Used {
+    speed: Option<String>,
+    z: Option<String>,
+    slope: Option<String>,
+}
+
 /// The reader's state between events.
 struct Fcd<'a> {
     source_name: &'a str,
@@ -251,45 +280,18 @@ impl Fcd<'_> {
     /// The sample of the chosen vehicle: speed and the profile attribute.
     fn sample(&mut self, e: &BytesStart, time: f64, line: usize) -> Result<(), CycleError> {
         let at = self.location(line);
-        let (mut speed, mut z, mut slope) = (None, None, None);
-        for a in e.attributes() {
-            let a = a.map_err(|err| self.xml_error(line, err.to_string()))?;
-            let key = String::from_utf8_lossy(a.key.as_ref()).into_owned();
-            let value = String::from_utf8_lossy(&a.value).into_owned();
-            match key.as_str() {
-                "speed" => speed = Some(value),
-                "z" => z = Some(value),
-                "slope" => slope = Some(value),
-                "id" => {}
-                _ if !self.ignored.contains(&key) => self.ignored.push(key),
-                _ => {}
-            }
+        let used = self.used_attributes(e, line)?;
+        let source = *self.profile.get_or_insert(Source::of(&used));
+        for key in source.unused(&used).into_iter().flatten() {
+            self.note_ignored(key);
         }
-        let source = *self.profile.get_or_insert(match (&z, &slope) {
-            (Some(_), _) => Source::Altitude,
-            (None, Some(_)) => Source::Slope,
-            (None, None) => Source::Flat,
-        });
-        let unused = match source {
-            Source::Altitude => [slope.is_some().then_some("slope"), None],
-            Source::Slope => [z.is_some().then_some("z"), None],
-            Source::Flat => [
-                z.is_some().then_some("z"),
-                slope.is_some().then_some("slope"),
-            ],
-        };
-        for key in unused.into_iter().flatten() {
-            if !self.ignored.iter().any(|k| k == key) {
-                self.ignored.push(key.to_string());
-            }
-        }
-        let Some(speed) = speed else {
+        let Some(speed) = used.speed else {
             return Err(missing(at, "vehicle", "speed", "the speed in m/s"));
         };
-        self.raw.speed.push(parse_number(&at, "speed", &speed)?);
+        let speed = parse_number(&at, "speed", &speed)?;
         let profile = match source {
-            Source::Altitude => Some((z, "z", "the altitude in m, as in the earlier samples")),
-            Source::Slope => Some((slope, "slope", "the slope in degrees, as earlier")),
+            Source::Altitude => Some((used.z, "z", "the altitude in m, as in the earlier samples")),
+            Source::Slope => Some((used.slope, "slope", "the slope in degrees, as earlier")),
             Source::Flat => None,
         };
         if let Some((value, name, expected)) = profile {
@@ -298,9 +300,34 @@ impl Fcd<'_> {
             };
             self.raw.profile.push(parse_number(&at, name, &text)?);
         }
+        self.raw.speed.push(speed);
         self.raw.time_s.push(time);
         self.raw.lines.push(line);
         Ok(())
+    }
+
+    /// The attributes the reader uses; the others are noted as ignored.
+    fn used_attributes(&mut self, e: &BytesStart, line: usize) -> Result<Used, CycleError> {
+        let mut used = Used::default();
+        for a in e.attributes() {
+            let a = a.map_err(|err| self.xml_error(line, err.to_string()))?;
+            let key = String::from_utf8_lossy(a.key.as_ref()).into_owned();
+            let value = Some(String::from_utf8_lossy(&a.value).into_owned());
+            match key.as_str() {
+                "speed" => used.speed = value,
+                "z" => used.z = value,
+                "slope" => used.slope = value,
+                "id" => {}
+                _ => self.note_ignored(&key),
+            }
+        }
+        Ok(used)
+    }
+
+    fn note_ignored(&mut self, key: &str) {
+        if !self.ignored.iter().any(|k| k == key) {
+            self.ignored.push(key.to_string());
+        }
     }
 
     /// The chosen vehicle's cycle, or why there is none.

@@ -39,19 +39,6 @@ pub enum CycleFormat {
     Timeline,
 }
 
-impl CycleFormat {
-    /// Name for messages.
-    pub fn name(self) -> &'static str {
-        match self {
-            CycleFormat::Native => "h2hev CSV",
-            CycleFormat::FastSim2 => "FASTSim 2 CSV",
-            CycleFormat::FastSim3 => "FASTSim 3 CSV",
-            CycleFormat::SumoFcd => "SUMO FCD XML",
-            CycleFormat::Timeline => "emissionsDrivingCycle timeline",
-        }
-    }
-}
-
 /// How to read a cycle file.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct ReadOptions {

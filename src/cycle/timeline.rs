@@ -99,12 +99,10 @@ pub(super) fn parse(source_name: &str, text: &str) -> Result<ParsedTimeline, Cyc
             None => {
                 first_line = index + 1;
                 let c = head(&at, &fields)?;
-                if c.stated {
-                    columns = Some(c);
-                } else {
+                if !c.stated {
                     row(&c, &at, &fields, &mut raw)?;
-                    columns = Some(c);
                 }
+                columns = Some(c);
             }
         }
     }
