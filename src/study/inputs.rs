@@ -335,6 +335,7 @@ mod tests {
         symlink(set.join("a.csv"), set.join("b.csv")).unwrap();
         let ids: Vec<String> = folder_inputs(&set)
             .unwrap()
+            .0
             .into_iter()
             .map(|m| m.id)
             .collect();

@@ -329,7 +329,10 @@ mod tests {
             m.resume_mismatch(&fcd).as_deref(),
             Some("FCD vehicle (--vehicle-id)")
         );
-        assert_eq!(m.identity().mismatch(&fcd.identity()), Some("FCD vehicle (--vehicle-id)"));
+        assert_eq!(
+            m.identity().mismatch(&fcd.identity()),
+            Some("FCD vehicle (--vehicle-id)")
+        );
         assert_ne!(m.identity(), fcd.identity());
         assert!(!m.to_json().contains("vehicle_id") && fcd.to_json().contains("\"veh1\""));
         let back: Manifest = serde_json::from_str(&m.to_json()).unwrap();
