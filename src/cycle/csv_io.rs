@@ -337,7 +337,7 @@ mod tests {
             &[
                 "from 10 to 40 km/h",
                 "t = 1 s and t = 2 s",
-                "8.333 m/s²",
+                "an acceleration of 8.33333 m/s²",
                 "<= 6 m/s²",
             ],
         );
