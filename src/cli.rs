@@ -38,7 +38,7 @@ pub enum Command {
     Table(TableArgs),
     /// Statistics over studies (cities): bootstrap intervals, missions needed, regressions on mission features, figures.
     Analyse(AnalyseArgs),
-    /// SVG plots of fronts, studies and engine operating points.
+    /// Plots of fronts, studies, engine operating points and trajectories.
     #[command(subcommand)]
     Plot(PlotCommand),
     /// The paper's study: WLTC fronts, equal-NOx comparisons and Table 5 (report in --out).
@@ -279,6 +279,14 @@ pub struct FrontArgs {
     /// Also solve on a grid refined by 2 in every direction and report the KPI changes.
     #[arg(long)]
     pub check_convergence: bool,
+    /// Also trace these calibrations stage by stage (comma-separated: star,
+    /// tri, equal_nox, min_nox): one CSV per architecture and strategy in
+    /// <out>/trajectories/ and the rows under `trajectories` in --json.
+    #[arg(long, value_name = "NAMES")]
+    pub trajectories: Option<String>,
+    /// Also trace the optimum of this NOx weight λ_N (g H2 per g NOx; repeatable).
+    #[arg(long, value_name = "W")]
+    pub weight: Vec<f64>,
     /// Model options.
     #[command(flatten)]
     pub model: ModelArgs,
@@ -461,6 +469,22 @@ pub enum PlotCommand {
         /// Grid options.
         #[command(flatten)]
         grid: GridArgs,
+    },
+    /// Figures (SVG and PNG) of the trajectories of `front --trajectories`:
+    /// engine points on the efficiency and NOx maps, parallel-mode torque
+    /// split, SoC over time, EV-mode energy.
+    Trajectories {
+        /// Folder of `front --out` (or its trajectories/ subfolder).
+        dir: PathBuf,
+        /// Output folder for the figures.
+        #[arg(long)]
+        out: PathBuf,
+        /// Vehicle file of the maps (default: the one the trajectories were computed with).
+        #[arg(long)]
+        vehicle: Option<PathBuf>,
+        /// Modelling convention (default: the one the trajectories were computed with).
+        #[arg(long, value_enum)]
+        convention: Option<Convention>,
     },
 }
 

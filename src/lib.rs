@@ -27,4 +27,5 @@ pub mod study;
 #[cfg(feature = "sumo")]
 pub mod sumo;
 pub mod textfile;
+pub mod trajectory;
 pub mod vehicle;

@@ -1,6 +1,6 @@
 //! `h2hev front`.
 
-use super::{load_mission, load_params, print_json_list, settings_from};
+use super::{load_mission, load_params, print_json_list, settings_from, trajectory};
 use crate::cli::FrontArgs;
 use anyhow::{Context, Result};
 use h2hev::evaluate::{evaluate_arch, ArchResult, Settings};
@@ -9,6 +9,7 @@ use h2hev::mission::Mission;
 use h2hev::report::plots::{tradeoff_svg, FrontSeries};
 use h2hev::simulate::{simulate_base, Simulation};
 use h2hev::study::front_file_name;
+use h2hev::trajectory::Trajectory;
 use h2hev::vehicle::Convention;
 use h2hev::vehicle::{Arch, VehicleParams};
 use serde::Serialize;
@@ -55,6 +56,8 @@ struct FrontJson<'a> {
     wall_s: f64,
     #[serde(skip_serializing_if = "Option::is_none")]
     convergence: Option<Convergence>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    trajectories: Option<Vec<Trajectory>>,
 }
 
 /// KPI changes (percentage points) when every grid is refined by 2.
@@ -114,6 +117,7 @@ fn to_json<'a>(m: &'a Mission, r: &'a ArchResult, conv: Option<Convergence>) -> 
         transitions: r.transitions,
         wall_s: r.wall_s,
         convergence: conv,
+        trajectories: None,
     }
 }
 
@@ -137,6 +141,7 @@ fn solve(
 
 pub fn run(a: FrontArgs) -> Result<ExitCode> {
     let archs = parse_archs(&a.arch)?;
+    let strategies = trajectory::requested(&a)?;
     let params = load_params(&a.model, Convention::Fair)?;
     let settings = settings_from(&a.model, &a.grid)?;
     let mission = load_mission(&a.file, &settings)?;
@@ -154,7 +159,7 @@ pub fn run(a: FrontArgs) -> Result<ExitCode> {
             )
         })
         .collect::<Result<Vec<_>>>()?;
-    let json: Vec<FrontJson> = results
+    let mut json: Vec<FrontJson> = results
         .iter()
         .map(|(r, c)| to_json(&mission, r, *c))
         .collect();
@@ -179,6 +184,17 @@ pub fn run(a: FrontArgs) -> Result<ExitCode> {
         let tagged: Vec<_> = json.iter().map(super::Versioned::new).collect();
         std::fs::write(&p, serde_json::to_string_pretty(&tagged)?)
             .with_context(|| format!("writing {}", p.display()))?;
+    }
+    if !strategies.is_empty() {
+        let mut all = Vec::new();
+        for ((r, _), j) in results.iter().zip(&mut json) {
+            let t = trajectory::trace(&params, &mission, &base, &settings, r, &strategies)?;
+            all.extend(t.iter().cloned());
+            j.trajectories = a.json.then_some(t);
+        }
+        if let Some(dir) = &a.out {
+            trajectory::write(dir, &a.model, &mission, &base, &all)?;
+        }
     }
     if a.json {
         print_json_list(&json)?;

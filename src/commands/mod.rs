@@ -11,6 +11,7 @@ mod plot;
 mod simulate;
 mod study;
 mod table;
+mod trajectory;
 mod vehicle;
 
 use crate::cli::{Cli, Command, GridArgs, ModelArgs};

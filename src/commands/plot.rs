@@ -22,6 +22,12 @@ pub fn run(c: PlotCommand) -> Result<ExitCode> {
             eprintln!("wrote {}", out.display());
         }
         PlotCommand::Study { dirs, out, fronts } => plot_study(&dirs, &out, fronts)?,
+        PlotCommand::Trajectories {
+            dir,
+            out,
+            vehicle,
+            convention,
+        } => super::trajectory::plot(&dir, &out, vehicle, convention)?,
         PlotCommand::Engine {
             file,
             arch,

@@ -5,3 +5,4 @@ pub mod figure;
 pub mod fonts;
 pub mod plots;
 pub mod tables;
+pub mod trajectory_plots;

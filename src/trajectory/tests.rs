@@ -1,0 +1,337 @@
+//! Invariants of trajectories on the WLTC (coarse grid), their detection of
+//! broken trajectories, strategy names and point selection.
+
+use super::verify::{self, Violation};
+use super::*;
+use crate::cycle::standard::wltc_class3b;
+use crate::cycle::GradeOptions;
+use crate::pareto::{compute_front, SweepInput, SweepSettings};
+use crate::simulate::simulate_base;
+use crate::vehicle::candidates::CandidateGrid;
+
+struct Case {
+    params: VehicleParams,
+    mission: Mission,
+    arch: Arch,
+    set: CandidateSet,
+    front: Front,
+    nox_0_g: f64,
+    dp: DpSettings,
+}
+
+/// The front of `arch` on the WLTC on a coarse grid: quick; the invariants
+/// hold on any grid.
+fn wltc(arch: Arch) -> Case {
+    let params = VehicleParams::default();
+    let grid = CandidateGrid {
+        engine_torque_steps: 8,
+        engine_speed_steps: 5,
+        split_steps: 3,
+        ..CandidateGrid::default()
+    };
+    let dp = DpSettings {
+        soc_step: 0.005,
+        ..DpSettings::default()
+    };
+    let sweep = SweepSettings {
+        min_points: 5,
+        ..SweepSettings::default()
+    };
+    let cycle = wltc_class3b().unwrap();
+    let mission = Mission::from_cycle(&cycle, &GradeOptions::default()).unwrap();
+    let base = simulate_base(&params, &mission).unwrap();
+    let set = CandidateSet::build(&params, arch, &mission, &grid);
+    let input = SweepInput {
+        set: &set,
+        battery: &params.battery,
+        dt: mission.dt_s,
+        dp: &dp,
+        nox_0_g: base.nox_g,
+    };
+    let front = compute_front(&input, &sweep).unwrap();
+    Case {
+        params,
+        mission,
+        arch,
+        set,
+        front,
+        nox_0_g: base.nox_g,
+        dp,
+    }
+}
+
+impl Case {
+    fn trace(&self, strategies: &[Strategy]) -> Vec<Trajectory> {
+        let input = TraceInput {
+            params: &self.params,
+            mission: &self.mission,
+            arch: self.arch,
+            set: &self.set,
+            dp: &self.dp,
+            nox_0_g: self.nox_0_g,
+        };
+        compute(&input, &self.front, strategies).unwrap()
+    }
+}
+
+const ALL: [Strategy; 5] = [
+    Strategy::Star,
+    Strategy::Tri,
+    Strategy::EqualNox,
+    Strategy::MinNox,
+    Strategy::Weight(50.0),
+];
+
+/// Relative difference, with the scale floored at 1e-300.
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs().max(1e-300)
+}
+
+#[test]
+fn wltc_trajectories_sum_to_their_points_and_keep_soc_and_power_balance() {
+    for arch in Arch::HYBRIDS {
+        let case = wltc(arch);
+        let dt = case.mission.dt_s;
+        let b = &case.params.battery;
+        for t in case.trace(&ALL) {
+            let (rows, info) = (&t.rows, &t.info);
+            let what = format!("{arch} {}", info.strategy);
+            assert_eq!(rows.len(), case.mission.len(), "{what}");
+            let h2: f64 = rows.iter().map(|r| r.h2_gps * dt).sum();
+            let nox: f64 = rows.iter().map(|r| r.nox_mgps * 1e-3 * dt).sum();
+            assert!(
+                rel(h2, info.h2_g) <= 1e-9,
+                "{what}: H2 {h2} vs {}",
+                info.h2_g
+            );
+            assert!(
+                rel(nox, info.nox_g) <= 1e-9,
+                "{what}: NOx {nox} vs {}",
+                info.nox_g
+            );
+            let last = rows.last().unwrap().soc_end;
+            assert!(
+                (last - info.final_soc).abs() <= 1e-9,
+                "{what}: final SoC {last}"
+            );
+            assert!((rows[0].soc_start - b.soc_target).abs() <= 1e-12, "{what}");
+            for (k, r) in rows.iter().enumerate() {
+                assert!(
+                    (b.soc_min..=b.soc_max).contains(&r.soc_end),
+                    "{what}: stage {k} SoC {}",
+                    r.soc_end
+                );
+                let sum = r.motor_power_w + r.generator_power_w + r.aux_power_w;
+                assert!(
+                    (r.battery_power_w - sum).abs() <= 1e-6 * sum.abs().max(1e3),
+                    "{what}: stage {k}: P_b {} vs {sum}",
+                    r.battery_power_w
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn engine_rates_of_the_rows_are_those_of_the_engine_map_at_the_recorded_point() {
+    let case = wltc(Arch::Mixed);
+    let e = &case.params.engine;
+    for t in case.trace(&[Strategy::Star, Strategy::MinNox]) {
+        let on: Vec<&TrajectoryRow> = t.rows.iter().filter(|r| r.engine_torque_nm > 0.0).collect();
+        assert!(!on.is_empty());
+        for r in on {
+            let (h2, nox) = e.operate(r.engine_speed_radps, r.engine_torque_nm).unwrap();
+            // The controls are stored in single precision: 1e-5 relative.
+            assert!(rel(h2, r.h2_gps) < 1e-5, "H2 {h2} vs {}", r.h2_gps);
+            assert!(
+                rel(nox * 1e3, r.nox_mgps) < 1e-5,
+                "NOx {nox} vs {}",
+                r.nox_mgps
+            );
+            assert!(r.lambda > 1.0 && r.lambda < 4.0, "λ {}", r.lambda);
+        }
+    }
+}
+
+#[test]
+fn modes_gears_and_machines_follow_the_architecture() {
+    let par = wltc(Arch::Parallel).trace(&[Strategy::Star]).remove(0);
+    assert!(par.rows.iter().all(|r| r.mode == 2 || r.mode == 3));
+    assert!(par.rows.iter().all(|r| r.generator_power_w == 0.0));
+    let coupled: Vec<_> = par.rows.iter().filter(|r| r.mode == 2).collect();
+    assert!(coupled.iter().all(|r| (1..=7).contains(&r.gear)));
+    assert!(
+        coupled.iter().any(|r| r.gear >= 5),
+        "WLTC reaches the upper gears"
+    );
+    let series = wltc(Arch::Series);
+    let ratio = series.params.driveline.generator_ratio;
+    let ser = series.trace(&[Strategy::Star]).remove(0);
+    assert!(ser
+        .rows
+        .iter()
+        .all(|r| r.gear == 0 && (r.mode == 1 || r.mode == 3)));
+    let gen: Vec<_> = ser.rows.iter().filter(|r| r.mode == 1).collect();
+    assert!(!gen.is_empty());
+    for r in gen {
+        assert!((r.generator_speed_radps / r.engine_speed_radps - ratio).abs() < 1e-9);
+        assert!(
+            r.generator_power_w < 0.0,
+            "the genset charges: {}",
+            r.generator_power_w
+        );
+    }
+}
+
+#[test]
+fn ev_energy_is_the_positive_motor_energy_of_the_ev_stages() {
+    let t = wltc(Arch::Mixed).trace(&[Strategy::Star]).remove(0);
+    let by_hand: f64 = t
+        .rows
+        .iter()
+        .filter(|r| r.mode == 3 && r.motor_power_w > 0.0)
+        .map(|r| r.motor_power_w)
+        .sum();
+    assert!(
+        by_hand > 1e5,
+        "S★ drives electrically on the WLTC: {by_hand} J"
+    );
+    assert!(rel(t.info.ev_energy_j, by_hand) <= 1e-12);
+    assert!(rel(ev_energy_j(&t.rows, 2.0), 2.0 * by_hand) <= 1e-12);
+}
+
+#[test]
+fn the_csv_reads_back_to_the_same_rows() {
+    let t = wltc(Arch::Series).trace(&[Strategy::Tri]).remove(0);
+    let text = rows::to_csv(&t.rows);
+    assert!(text.starts_with("time_s,speed_mps,accel_mps2,grade_pct,wheel_torque_nm,mode,gear,"));
+    assert_eq!(rows::parse_csv(&text).unwrap(), t.rows);
+    let e = rows::parse_csv("time_s,speed_mps\n0,x\n").unwrap_err();
+    assert!(e.contains("line"), "{e}");
+}
+
+#[test]
+fn verify_detects_each_broken_invariant() {
+    let case = wltc(Arch::Mixed);
+    let t = case.trace(&[Strategy::Star]).remove(0);
+    let point = &case.front.points[case.front.star];
+    let (b, dt) = (&case.params.battery, case.mission.dt_s);
+    assert_eq!(verify::check(&t.rows, point, b, dt), Ok(()));
+    let broken = |f: &dyn Fn(&mut Vec<TrajectoryRow>)| {
+        let mut rows = t.rows.clone();
+        f(&mut rows);
+        verify::check(&rows, point, b, dt).unwrap_err()
+    };
+    let k = t.rows.iter().position(|r| r.h2_gps > 0.0).unwrap();
+    let e = broken(&|r| r[k].h2_gps *= 1.0 + 1e-6);
+    assert!(matches!(e, Violation::Total { quantity: "H2", .. }), "{e}");
+    let e = broken(&|r| r[k].nox_mgps *= 1.0 + 1e-6);
+    assert!(
+        matches!(
+            e,
+            Violation::Total {
+                quantity: "NOx",
+                ..
+            }
+        ),
+        "{e}"
+    );
+    let e = broken(&|r| r[10].soc_start += 1e-6);
+    assert!(matches!(e, Violation::SocStart { stage: 10, .. }), "{e}");
+    let e = broken(&|r| r.last_mut().unwrap().soc_end += 1e-6);
+    assert!(matches!(e, Violation::FinalSoc { .. }), "{e}");
+    let e = broken(&|r| {
+        r[3].soc_end = 0.95;
+        r[4].soc_start = 0.95;
+    });
+    assert!(matches!(e, Violation::SocWindow { stage: 3, .. }), "{e}");
+    let e = broken(&|r| r[k].generator_power_w += 1.0);
+    assert!(matches!(e, Violation::PowerBalance { .. }), "{e}");
+    assert!(e.to_string().contains("battery power"), "{e}");
+    let e = broken(&|r| {
+        r.pop();
+    });
+    assert!(matches!(e, Violation::Stages { .. }), "{e}");
+}
+
+#[test]
+fn strategies_parse_from_names_and_weights_without_repetition() {
+    let s = parse_strategies(Some("star, tri,equal_nox,min_nox,star"), &[10.0, 10.0]).unwrap();
+    assert_eq!(
+        s,
+        [
+            Strategy::Star,
+            Strategy::Tri,
+            Strategy::EqualNox,
+            Strategy::MinNox,
+            Strategy::Weight(10.0)
+        ]
+    );
+    assert_eq!(Strategy::Weight(1500.0).name(), "weight_1.5e3");
+    for (i, n) in STRATEGY_NAMES.iter().enumerate() {
+        assert_eq!(s[i].name(), *n);
+    }
+    let e = parse_strategies(Some("star,sq"), &[]).unwrap_err();
+    assert!(
+        e.to_string().contains("`sq`") && e.to_string().contains("min_nox"),
+        "{e}"
+    );
+    let e = parse_strategies(None, &[-1.0]).unwrap_err();
+    assert!(e.to_string().contains("--weight -1"), "{e}");
+    assert!(parse_strategies(None, &[f64::NAN]).is_err());
+}
+
+fn point(weight: f64, h2_g: f64, nox_g: f64) -> OperatingPoint {
+    OperatingPoint {
+        weight,
+        h2_g,
+        nox_g,
+        final_soc: 0.7,
+        j0_g: h2_g,
+        forward_cost_g: h2_g,
+        choices: Vec::new(),
+        transitions: 0,
+    }
+}
+
+#[test]
+fn selection_takes_exact_points_nearest_pareto_points_or_s_square() {
+    let mut f = Front {
+        points: vec![
+            point(0.0, 100.0, 1.0),
+            point(1.0, 101.0, 0.5),
+            point(2.0, 110.0, 0.45),
+            point(4.0, 104.0, 0.1),
+            point(8.0, 109.0, 0.05),
+        ],
+        star: 0,
+        square: 4,
+        triangle: None,
+        triangle_h2_g: 103.0,
+        triangle_nox_g: 0.12,
+        triangle_reachable: true,
+    };
+    assert_eq!(select(&f, Strategy::Star, 0.6), Some((0, Selection::Exact)));
+    assert_eq!(
+        select(&f, Strategy::MinNox, 0.6),
+        Some((4, Selection::Exact))
+    );
+    assert_eq!(
+        select(&f, Strategy::Tri, 0.6),
+        Some((3, Selection::NearestPoint))
+    );
+    // Point 2 (NOx 0.45) is dominated by point 3: S⁻⁻ near 0.46 takes point 1.
+    assert_eq!(
+        select(&f, Strategy::EqualNox, 0.46),
+        Some((1, Selection::NearestPoint))
+    );
+    f.triangle = Some(3);
+    assert_eq!(select(&f, Strategy::Tri, 0.6), Some((3, Selection::Exact)));
+    f.triangle = None;
+    f.triangle_reachable = false;
+    assert_eq!(
+        select(&f, Strategy::Tri, 0.6),
+        Some((4, Selection::SquareForTri))
+    );
+    assert_eq!(select(&f, Strategy::Weight(3.0), 0.6), None);
+}
