@@ -66,7 +66,7 @@ fn binned(rows: &[TrajectoryRow], grid: &MapGrid) -> Vec<(EngineUse, f64, f64, u
         .into_iter()
         .map(|((u, _, _), (w, t, n))| (u, w / n as f64, t / n as f64, n))
         .collect();
-    out.sort_by(|a, b| b.3.cmp(&a.3));
+    out.sort_by_key(|b| std::cmp::Reverse(b.3));
     out
 }
 
@@ -270,12 +270,14 @@ fn draw_soc(path: &Path, title: &str, dt_s: f64, panels: &[(Arch, Vec<Series>)])
         let socs = lines
             .iter()
             .flat_map(|l| l.rows.iter().map(|r| r.soc_start));
-        let (mut lo, mut hi) = socs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+        let (lo, hi) = socs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
             (a.min(x), b.max(x))
         });
-        if !(lo < hi) {
-            (lo, hi) = (lo - 0.01, hi + 0.01);
-        }
+        let (lo, hi) = match (lo.is_finite(), hi > lo) {
+            (true, true) => (lo, hi),
+            (true, false) => (lo - 0.01, hi + 0.01),
+            (false, _) => (0.0, 1.0),
+        };
         let pad = 0.08 * (hi - lo);
         let t1 = lines.iter().map(|l| l.rows.len()).max().unwrap_or(1) as f64 * dt_s;
         let caption = format!("{arch} vehicle");

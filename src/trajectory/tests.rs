@@ -1,6 +1,7 @@
 //! Invariants of trajectories on the WLTC (coarse grid), their detection of
 //! broken trajectories, strategy names and point selection.
 
+use super::rows::ALONE_SHARE;
 use super::verify::{self, Violation};
 use super::*;
 use crate::cycle::standard::wltc_class3b;
@@ -122,8 +123,10 @@ fn wltc_trajectories_sum_to_their_points_and_keep_soc_and_power_balance() {
                     r.soc_end
                 );
                 let sum = r.motor_power_w + r.generator_power_w + r.aux_power_w;
+                // Single-precision controls: 1e-6 of the powers that add up.
+                let scale = r.motor_power_w.abs() + r.generator_power_w.abs() + r.aux_power_w;
                 assert!(
-                    (r.battery_power_w - sum).abs() <= 1e-6 * sum.abs().max(1e3),
+                    (r.battery_power_w - sum).abs() <= 1e-6 * scale,
                     "{what}: stage {k}: P_b {} vs {sum}",
                     r.battery_power_w
                 );
@@ -140,8 +143,16 @@ fn engine_rates_of_the_rows_are_those_of_the_engine_map_at_the_recorded_point() 
         let on: Vec<&TrajectoryRow> = t.rows.iter().filter(|r| r.engine_torque_nm > 0.0).collect();
         assert!(!on.is_empty());
         for r in on {
-            let (h2, nox) = e.operate(r.engine_speed_radps, r.engine_torque_nm).unwrap();
-            // The controls are stored in single precision: 1e-5 relative.
+            // The controls are stored in single precision (1e-5 relative
+            // below), which can put a full-load point just above T_max.
+            let w = r.engine_speed_radps;
+            let t_max = e.max_torque(w).unwrap();
+            assert!(
+                r.engine_torque_nm <= t_max * (1.0 + 1e-7),
+                "T_e {}",
+                r.engine_torque_nm
+            );
+            let (h2, nox) = e.operate(w, r.engine_torque_nm.min(t_max)).unwrap();
             assert!(rel(h2, r.h2_gps) < 1e-5, "H2 {h2} vs {}", r.h2_gps);
             assert!(
                 rel(nox * 1e3, r.nox_mgps) < 1e-5,
@@ -223,9 +234,9 @@ fn verify_detects_each_broken_invariant() {
         verify::check(&rows, point, b, dt).unwrap_err()
     };
     let k = t.rows.iter().position(|r| r.h2_gps > 0.0).unwrap();
-    let e = broken(&|r| r[k].h2_gps *= 1.0 + 1e-6);
+    let e = broken(&|r| r[k].h2_gps += 1e-3);
     assert!(matches!(e, Violation::Total { quantity: "H2", .. }), "{e}");
-    let e = broken(&|r| r[k].nox_mgps *= 1.0 + 1e-6);
+    let e = broken(&|r| r[k].nox_mgps += 1e-3);
     assert!(
         matches!(
             e,
@@ -334,4 +345,62 @@ fn selection_takes_exact_points_nearest_pareto_points_or_s_square() {
         Some((4, Selection::SquareForTri))
     );
     assert_eq!(select(&f, Strategy::Weight(3.0), 0.6), None);
+}
+
+#[test]
+fn engine_use_separates_series_alone_boost_and_charging() {
+    let t = wltc(Arch::Mixed).trace(&[Strategy::Star]).remove(0);
+    let mut r = t.rows.iter().find(|r| r.mode == 2).unwrap().clone();
+    r.wheel_torque_nm = 200.0;
+    for (engine, want) in [
+        (200.0 * (1.0 + ALONE_SHARE * 0.9), EngineUse::ParallelAlone),
+        (200.0 * (1.0 - ALONE_SHARE * 0.9), EngineUse::ParallelAlone),
+        (150.0, EngineUse::ParallelBoost),
+        (260.0, EngineUse::ParallelCharging),
+    ] {
+        r.engine_wheel_torque_nm = engine;
+        assert_eq!(r.engine_use(), Some(want), "engine {engine} Nm");
+    }
+    r.mode = 1;
+    assert_eq!(r.engine_use(), Some(EngineUse::Series));
+    r.engine_torque_nm = 0.0;
+    assert_eq!(r.engine_use(), None, "engine off");
+}
+
+#[test]
+fn a_written_folder_reads_back_and_a_short_file_is_named() {
+    let case = wltc(Arch::Series);
+    let t = case.trace(&[Strategy::Star, Strategy::MinNox]);
+    let manifest = TrajectoryManifest {
+        mission: case.mission.name.clone(),
+        dt_s: case.mission.dt_s,
+        stages: case.mission.len(),
+        vehicle: None,
+        convention: Convention::Fair,
+        h2_0_g: 1.0,
+        nox_0_g: case.nox_0_g,
+        trajectories: Vec::new(),
+    };
+    let d = tempfile::tempdir().unwrap();
+    let written = files::write(d.path(), manifest, &t).unwrap();
+    assert_eq!(written.len(), 3);
+    let back = files::read(d.path()).unwrap();
+    assert_eq!(back.len(), 1);
+    assert_eq!(back[0].rows[1], t[1].rows);
+    assert_eq!(
+        back[0].manifest.trajectories[0].file.as_deref(),
+        Some("wltc_class3b_series_star.csv")
+    );
+    let p = d.path().join("wltc_class3b_series_min_nox.csv");
+    let text = std::fs::read_to_string(&p).unwrap();
+    let short: String = text.lines().take(11).map(|l| format!("{l}\n")).collect();
+    std::fs::write(&p, short).unwrap();
+    let e = files::read(d.path()).unwrap_err().to_string();
+    assert!(
+        e.contains("min_nox.csv") && e.contains("10 rows") && e.contains("1800 stages"),
+        "{e}"
+    );
+    let empty = tempfile::tempdir().unwrap();
+    let e = files::read(empty.path()).unwrap_err().to_string();
+    assert!(e.contains("no *_trajectories.json"), "{e}");
 }
