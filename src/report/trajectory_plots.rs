@@ -97,8 +97,6 @@ fn draw_engine_points(
     let (left, right) = body.split_horizontally(860);
     for (area, kind) in [(left, MapKind::Efficiency), (right, MapKind::Nox)] {
         let grid = MapGrid::new(engine, kind, FADED);
-        let bins = binned(rows, &grid);
-        let max = bins.first().map_or(1, |b| b.3);
         let (main, bar) = area.split_horizontally(860 - 130);
         let caption = match kind {
             MapKind::Efficiency => "on the efficiency map",
@@ -116,35 +114,44 @@ fn draw_engine_points(
         )
         .draw()?;
         grid.draw(&mut chart, engine)?;
-        let mut seen: Vec<EngineUse> = Vec::new();
-        for &(u, w, t, n) in &bins {
-            let (c, _) = use_style(u);
-            let r = radius(n, max);
-            chart.draw_series([
-                Circle::new((w, t), r, c.mix(0.8).filled()),
-                Circle::new((w, t), r, BLACK.stroke_width(1)),
-            ])?;
-            if !seen.contains(&u) {
-                seen.push(u);
-            }
-        }
-        seen.sort();
-        for u in seen {
-            let (c, text) = use_style(u);
-            let secs: usize = bins.iter().filter(|b| b.0 == u).map(|b| b.3).sum();
-            chart
-                .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
-                .label(format!("{text} ({secs} s)"))
-                .legend(move |(x, y)| Circle::new((x + 11, y), 6, c.filled()));
-        }
-        chart
-            .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
-            .label(format!("dot area ∝ time at the point (largest {max} s)"))
-            .legend(|(x, y)| Circle::new((x + 11, y), 6, BLACK.stroke_width(1)));
+        draw_bins(&mut chart, &binned(rows, &grid))?;
         draw_legend(&mut chart, 0.85)?;
         grid.draw_colour_bar(&bar)?;
     }
     root.present()?;
+    Ok(())
+}
+
+/// The bins of [`binned`] as dots (area ∝ stages), with a legend entry per
+/// engine use (its seconds) and one for the dot size.
+fn draw_bins(
+    chart: &mut super::plots::HouseChart<'_, '_, std::ops::Range<f64>, std::ops::Range<f64>>,
+    bins: &[(EngineUse, f64, f64, usize)],
+) -> DrawResult {
+    let max = bins.first().map_or(1, |b| b.3);
+    for &(u, w, t, n) in bins {
+        let (c, _) = use_style(u);
+        let r = radius(n, max);
+        chart.draw_series([
+            Circle::new((w, t), r, c.mix(0.8).filled()),
+            Circle::new((w, t), r, BLACK.stroke_width(1)),
+        ])?;
+    }
+    let mut uses: Vec<EngineUse> = bins.iter().map(|b| b.0).collect();
+    uses.sort();
+    uses.dedup();
+    for u in uses {
+        let (c, text) = use_style(u);
+        let secs: usize = bins.iter().filter(|b| b.0 == u).map(|b| b.3).sum();
+        chart
+            .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
+            .label(format!("{text} ({secs} s)"))
+            .legend(move |(x, y)| Circle::new((x + 11, y), 6, c.filled()));
+    }
+    chart
+        .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
+        .label(format!("dot area ∝ time at the point (largest {max} s)"))
+        .legend(|(x, y)| Circle::new((x + 11, y), 6, BLACK.stroke_width(1)));
     Ok(())
 }
 
@@ -432,102 +439,11 @@ pub fn plot_folder(
     engine: &Engine,
     out: &Path,
 ) -> Result<Vec<PathBuf>, PlotError> {
-    let m = &folder.manifest;
-    let infos = &m.trajectories;
-    let mut strategies: Vec<&str> = Vec::new();
-    for t in infos {
-        if !strategies.contains(&t.strategy.as_str()) {
-            strategies.push(&t.strategy);
-        }
-    }
-    let index = |t: &TrajectoryInfo| {
-        strategies
-            .iter()
-            .position(|s| *s == t.strategy)
-            .unwrap_or(0)
-    };
-    let label = |t: &TrajectoryInfo| {
-        format!(
-            "{} ({:.1} g H2, {:.1} mg NOx)",
-            t.label,
-            t.h2_g,
-            t.nox_g * 1e3
-        )
-    };
-    let mut svgs = Vec::new();
-    let mut archs: Vec<Arch> = Vec::new();
-    for t in infos {
-        if !archs.contains(&t.arch) {
-            archs.push(t.arch);
-        }
-    }
-    for (t, rows) in infos.iter().zip(&folder.rows) {
-        let p = out.join(format!(
-            "{}_{}_{}_engine.svg",
-            m.mission, t.arch, t.strategy
-        ));
-        let title = format!(
-            "{} vehicle on {}, {}: engine operating points",
-            t.arch,
-            m.mission,
-            label(t)
-        );
-        engine_points_figure(&p, engine, &title, rows)?;
-        svgs.push(p);
-    }
-    let by_arch = |a: Arch| {
-        infos
-            .iter()
-            .zip(&folder.rows)
-            .filter(move |(t, _)| t.arch == a)
-    };
-    for &a in archs
-        .iter()
-        .filter(|a| matches!(a, Arch::Parallel | Arch::Mixed))
-    {
-        let panels: Vec<(String, &[TrajectoryRow])> =
-            by_arch(a).map(|(t, r)| (label(t), r.as_slice())).collect();
-        let p = out.join(format!("{}_{a}_torque_split.svg", m.mission));
-        let title = format!(
-            "{a} vehicle on {}: torque split in parallel mode",
-            m.mission
-        );
-        torque_split_figure(&p, &title, &panels)?;
-        svgs.push(p);
-    }
-    let series = |a: Arch| -> Vec<Series> {
-        by_arch(a)
-            .map(|(t, r)| Series {
-                label: label(t),
-                index: index(t),
-                rows: r,
-            })
-            .collect()
-    };
-    let soc: Vec<(Arch, Vec<Series>)> = archs.iter().map(|&a| (a, series(a))).collect();
-    let p = out.join(format!("{}_soc.svg", m.mission));
-    soc_figure(&p, &format!("SoC on {}", m.mission), m.dt_s, &soc)?;
-    svgs.push(p);
-    let ev: Vec<(Arch, Vec<Bar>)> = archs
-        .iter()
-        .map(|&a| {
-            let bars = by_arch(a)
-                .map(|(t, r)| Bar {
-                    label: t.label.clone(),
-                    index: index(t),
-                    energy_j: ev_energy_j(r, m.dt_s),
-                })
-                .collect();
-            (a, bars)
-        })
-        .collect();
-    let p = out.join(format!("{}_ev_energy.svg", m.mission));
-    ev_energy_figure(
-        &p,
-        &format!("EV-mode electric energy on {}", m.mission),
-        &ev,
-    )?;
-    svgs.push(p);
+    let f = Folder::new(folder);
+    let mut svgs = f.engine_figures(engine, out)?;
+    svgs.extend(f.torque_split_figures(out)?);
+    svgs.push(f.soc(out)?);
+    svgs.push(f.ev_energy(out)?);
     let mut written = Vec::with_capacity(2 * svgs.len());
     for svg in svgs {
         let png = png_path(&svg);
@@ -536,4 +452,140 @@ pub fn plot_folder(
         written.push(png);
     }
     Ok(written)
+}
+
+/// A folder's trajectories with their strategies and architectures in order
+/// of first appearance.
+struct Folder<'a> {
+    f: &'a TrajectoryFolder,
+    strategies: Vec<&'a str>,
+    archs: Vec<Arch>,
+}
+
+impl<'a> Folder<'a> {
+    fn new(f: &'a TrajectoryFolder) -> Self {
+        let (mut strategies, mut archs) = (Vec::new(), Vec::new());
+        for t in &f.manifest.trajectories {
+            if !strategies.contains(&t.strategy.as_str()) {
+                strategies.push(t.strategy.as_str());
+            }
+            if !archs.contains(&t.arch) {
+                archs.push(t.arch);
+            }
+        }
+        Self {
+            f,
+            strategies,
+            archs,
+        }
+    }
+
+    fn mission(&self) -> &str {
+        &self.f.manifest.mission
+    }
+
+    /// The strategy's colour index.
+    fn index(&self, t: &TrajectoryInfo) -> usize {
+        self.strategies
+            .iter()
+            .position(|s| *s == t.strategy)
+            .unwrap_or(0)
+    }
+
+    fn label(t: &TrajectoryInfo) -> String {
+        format!(
+            "{} ({:.1} g H2, {:.1} mg NOx)",
+            t.label,
+            t.h2_g,
+            t.nox_g * 1e3
+        )
+    }
+
+    fn all(&self) -> impl Iterator<Item = (&'a TrajectoryInfo, &'a [TrajectoryRow])> {
+        let f = self.f;
+        f.manifest
+            .trajectories
+            .iter()
+            .zip(f.rows.iter().map(Vec::as_slice))
+    }
+
+    fn of(&self, a: Arch) -> impl Iterator<Item = (&'a TrajectoryInfo, &'a [TrajectoryRow])> {
+        self.all().filter(move |(t, _)| t.arch == a)
+    }
+
+    fn engine_figures(&self, engine: &Engine, out: &Path) -> Result<Vec<PathBuf>, PlotError> {
+        self.all()
+            .map(|(t, rows)| {
+                let p = out.join(format!(
+                    "{}_{}_{}_engine.svg",
+                    self.mission(),
+                    t.arch,
+                    t.strategy
+                ));
+                let title = format!(
+                    "{} vehicle on {}, {}: engine operating points",
+                    t.arch,
+                    self.mission(),
+                    Self::label(t)
+                );
+                engine_points_figure(&p, engine, &title, rows).map(|()| p)
+            })
+            .collect()
+    }
+
+    fn torque_split_figures(&self, out: &Path) -> Result<Vec<PathBuf>, PlotError> {
+        let with_parallel = self
+            .archs
+            .iter()
+            .filter(|a| matches!(a, Arch::Parallel | Arch::Mixed));
+        with_parallel
+            .map(|&a| {
+                let panels: Vec<(String, &[TrajectoryRow])> =
+                    self.of(a).map(|(t, r)| (Self::label(t), r)).collect();
+                let p = out.join(format!("{}_{a}_torque_split.svg", self.mission()));
+                let title = format!(
+                    "{a} vehicle on {}: torque split in parallel mode",
+                    self.mission()
+                );
+                torque_split_figure(&p, &title, &panels).map(|()| p)
+            })
+            .collect()
+    }
+
+    fn soc(&self, out: &Path) -> Result<PathBuf, PlotError> {
+        let panels: Vec<(Arch, Vec<Series>)> = self
+            .archs
+            .iter()
+            .map(|&a| {
+                let lines = self.of(a).map(|(t, rows)| Series {
+                    label: Self::label(t),
+                    index: self.index(t),
+                    rows,
+                });
+                (a, lines.collect())
+            })
+            .collect();
+        let p = out.join(format!("{}_soc.svg", self.mission()));
+        let dt = self.f.manifest.dt_s;
+        soc_figure(&p, &format!("SoC on {}", self.mission()), dt, &panels).map(|()| p)
+    }
+
+    fn ev_energy(&self, out: &Path) -> Result<PathBuf, PlotError> {
+        let dt = self.f.manifest.dt_s;
+        let groups: Vec<(Arch, Vec<Bar>)> = self
+            .archs
+            .iter()
+            .map(|&a| {
+                let bars = self.of(a).map(|(t, rows)| Bar {
+                    label: t.label.clone(),
+                    index: self.index(t),
+                    energy_j: ev_energy_j(rows, dt),
+                });
+                (a, bars.collect())
+            })
+            .collect();
+        let p = out.join(format!("{}_ev_energy.svg", self.mission()));
+        let title = format!("EV-mode electric energy on {}", self.mission());
+        ev_energy_figure(&p, &title, &groups).map(|()| p)
+    }
 }
