@@ -187,11 +187,14 @@ impl MapGrid {
 
     /// Draws the cells (viridis colours in the grid's style), the
     /// full-load curve and the ultra-lean iso-line, with legend entries.
-    pub(super) fn draw(
+    pub(super) fn draw<DB: DrawingBackend>(
         &self,
-        chart: &mut HouseChart<'_, '_, std::ops::Range<f64>, std::ops::Range<f64>>,
+        chart: &mut HouseChart<'_, DB, std::ops::Range<f64>, std::ops::Range<f64>>,
         engine: &Engine,
-    ) -> DrawResult {
+    ) -> DrawResult
+    where
+        DB::ErrorType: 'static,
+    {
         let (ow, ot) = (self.style.overlap * self.dw, self.style.overlap * self.dtq);
         chart.draw_series(self.cells.iter().map(|&(i, j, v)| {
             let x = self.w0 + i as f64 * self.dw;
@@ -237,7 +240,13 @@ impl MapGrid {
     }
 
     /// The colour bar of the map on `area`.
-    pub(super) fn draw_colour_bar(&self, area: &DrawingArea<SVGBackend, Shift>) -> DrawResult {
+    pub(super) fn draw_colour_bar<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+    ) -> DrawResult
+    where
+        DB::ErrorType: 'static,
+    {
         match self.kind {
             MapKind::Nox => draw_colour_bar(area, self.lo, self.hi, self.style),
             MapKind::Efficiency => draw_linear_colour_bar(area, self.lo, self.hi, self.style),
@@ -319,12 +328,15 @@ fn draw_engine_map(path: &Path, engine: &Engine, title: &str, sets: &[PointSet])
     Ok(())
 }
 
-fn draw_colour_bar(
-    area: &DrawingArea<SVGBackend, Shift>,
+fn draw_colour_bar<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
     lo: f64,
     hi: f64,
     style: MapStyle,
-) -> DrawResult {
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
     let mut bar = ChartBuilder::on(area)
         .margin_top(60)
         .margin_bottom(73)
@@ -353,12 +365,15 @@ fn draw_colour_bar(
 }
 
 /// A linear colour bar of efficiency in percent.
-fn draw_linear_colour_bar(
-    area: &DrawingArea<SVGBackend, Shift>,
+fn draw_linear_colour_bar<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
     lo: f64,
     hi: f64,
     style: MapStyle,
-) -> DrawResult {
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
     let mut bar = ChartBuilder::on(area)
         .margin_top(60)
         .margin_bottom(73)

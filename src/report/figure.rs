@@ -8,10 +8,15 @@ use std::path::{Path, PathBuf};
 
 /// A chart that can draw itself on any backend.
 pub trait Figure {
-    /// Draws the figure on the white canvas `root` of the house size.
+    /// Draws the figure on the white canvas `root` of [`Figure::size`].
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
     where
         DB::ErrorType: 'static;
+
+    /// The canvas in pixels (the house size unless a figure needs more).
+    fn size(&self) -> (u32, u32) {
+        SIZE
+    }
 }
 
 /// Writes `figure` to `<stem>.svg` and `<stem>.png`; returns both paths.
@@ -20,11 +25,11 @@ pub fn write_svg_and_png(stem: &Path, figure: &impl Figure) -> Result<[PathBuf; 
     let svg = stem.with_extension("svg");
     let png = stem.with_extension("png");
     finish(&svg, {
-        let root = SVGBackend::new(&svg, SIZE).into_drawing_area();
+        let root = SVGBackend::new(&svg, figure.size()).into_drawing_area();
         paint(&root, figure)
     })?;
     finish(&png, {
-        let root = BitMapBackend::new(&png, SIZE).into_drawing_area();
+        let root = BitMapBackend::new(&png, figure.size()).into_drawing_area();
         paint(&root, figure)
     })?;
     Ok([svg, png])
