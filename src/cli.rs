@@ -2,6 +2,7 @@
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use h2hev::study::Shard;
+use h2hev::trajectory::{Strategy, TrajectoryError};
 use h2hev::vehicle::{Arch, Convention};
 use std::path::PathBuf;
 
@@ -259,6 +260,7 @@ pub struct SimulateArgs {
 
 /// `h2hev front`
 #[derive(Args, Debug)]
+#[command(group(clap::ArgGroup::new("output").args(["out", "json"]).multiple(true)))]
 pub struct FrontArgs {
     /// Cycle CSV file.
     ///
@@ -282,11 +284,12 @@ pub struct FrontArgs {
     /// Also trace these calibrations stage by stage (comma-separated: star,
     /// tri, equal_nox, min_nox): one CSV per architecture and strategy in
     /// <out>/trajectories/ and the rows under `trajectories` in --json.
-    #[arg(long, value_name = "NAMES")]
-    pub trajectories: Option<String>,
-    /// Also trace the optimum of this NOx weight λ_N (g H2 per g NOx; repeatable).
-    #[arg(long, value_name = "W")]
-    pub weight: Vec<f64>,
+    #[arg(long, value_name = "NAMES", value_delimiter = ',', value_parser = parse_strategy, requires = "output")]
+    pub trajectories: Vec<Strategy>,
+    /// Also trace the optimum of this NOx weight λ_N (g H2 per g NOx, >= 0;
+    /// repeatable), like --trajectories.
+    #[arg(long, value_name = "W", value_parser = parse_weight, requires = "output")]
+    pub weight: Vec<Strategy>,
     /// Model options.
     #[command(flatten)]
     pub model: ModelArgs,
@@ -306,6 +309,18 @@ Resume: --resume needs the same --arch, --shard, grid, vehicle parameters and fi
 the manifest (a changed file is named with both hashes); a mission whose cycle file changed is \
 evaluated again; an absent or empty folder starts afresh; a folder with results but no \
 manifest.json is refused.";
+
+fn parse_strategy(s: &str) -> Result<Strategy, String> {
+    s.trim().parse().map_err(|e: TrajectoryError| e.to_string())
+}
+
+fn parse_weight(s: &str) -> Result<Strategy, String> {
+    let w: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{s}`: expected a number (g H2 per g NOx)"))?;
+    Strategy::weight(w).map_err(|e| e.to_string())
+}
 
 /// `h2hev study`
 #[derive(Args, Debug)]

@@ -68,6 +68,17 @@ impl Strategy {
     }
 }
 
+impl Strategy {
+    /// [`Strategy::Weight`] of a finite λ_N ≥ 0.
+    pub fn weight(lambda_n: f64) -> Result<Self, TrajectoryError> {
+        if lambda_n.is_finite() && lambda_n >= 0.0 {
+            Ok(Strategy::Weight(lambda_n))
+        } else {
+            Err(TrajectoryError::BadWeight(lambda_n))
+        }
+    }
+}
+
 impl FromStr for Strategy {
     type Err = TrajectoryError;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
@@ -81,29 +92,15 @@ impl FromStr for Strategy {
     }
 }
 
-/// The strategies of `--trajectories NAMES` (comma-separated named ones) and
-/// `--weight W` (each λ_N finite and ≥ 0), without repetitions, in the order given.
-pub fn parse_strategies(
-    names: Option<&str>,
-    weights: &[f64],
-) -> Result<Vec<Strategy>, TrajectoryError> {
+/// `strategies` without repetitions, in the order given.
+pub fn unique(strategies: impl IntoIterator<Item = Strategy>) -> Vec<Strategy> {
     let mut out: Vec<Strategy> = Vec::new();
-    for n in names.into_iter().flat_map(|s| s.split(',')).map(str::trim) {
-        out.push(n.parse()?);
-    }
-    for &w in weights {
-        if !(w.is_finite() && w >= 0.0) {
-            return Err(TrajectoryError::BadWeight(w));
-        }
-        out.push(Strategy::Weight(w));
-    }
-    let mut unique: Vec<Strategy> = Vec::with_capacity(out.len());
-    for s in out {
-        if !unique.contains(&s) {
-            unique.push(s);
+    for s in strategies {
+        if !out.contains(&s) {
+            out.push(s);
         }
     }
-    Ok(unique)
+    out
 }
 
 /// How the point of a strategy was found.
@@ -222,11 +219,11 @@ pub fn manifest_file_name(mission: &str) -> String {
 /// Errors of trajectories.
 #[derive(Debug, thiserror::Error)]
 pub enum TrajectoryError {
-    /// A name of `--trajectories` is not a strategy.
-    #[error("--trajectories: unknown strategy `{0}`; expected a comma-separated list of star, tri, equal_nox, min_nox")]
+    /// A name is not a strategy.
+    #[error("unknown strategy `{0}`; expected star, tri, equal_nox or min_nox (comma-separated)")]
     UnknownStrategy(String),
-    /// A `--weight` is not a finite number ≥ 0.
-    #[error("--weight {0}: expected a NOx weight λ_N >= 0 (g H2 per g NOx)")]
+    /// A weight is not a finite number ≥ 0.
+    #[error("{0}: expected a NOx weight λ_N >= 0 (g H2 per g NOx)")]
     BadWeight(f64),
     /// The front has no point to trace.
     #[error("{mission}, {arch}: the front has no point for {strategy}")]

@@ -191,34 +191,34 @@ fn front_without_trajectory_options_prints_no_trajectories() {
 }
 
 #[test]
-fn bad_trajectory_options_are_refused_with_the_fix() {
+fn bad_trajectory_options_are_usage_errors_with_the_fix() {
     let d = tempfile::tempdir().unwrap();
     let f = cycle(d.path());
     h2hev()
         .args(["front", "--json", "--trajectories", "star,square"])
         .arg(&f)
         .assert()
-        .failure()
+        .code(64)
         .stderr(contains("unknown strategy `square`"))
-        .stderr(contains("star, tri, equal_nox, min_nox"));
+        .stderr(contains("star, tri, equal_nox or min_nox"));
     h2hev()
         .args(["front", "--trajectories", "star"])
         .arg(&f)
         .assert()
-        .failure()
-        .stderr(contains("--out DIR"));
+        .code(64)
+        .stderr(contains("--out"));
     h2hev()
         .args(["front", "--json", "--weight=-3"])
         .arg(&f)
         .assert()
-        .failure()
-        .stderr(contains("--weight -3"));
+        .code(64)
+        .stderr(contains("expected a NOx weight"));
     h2hev()
         .args(["plot", "trajectories"])
         .arg(d.path())
         .arg("--out")
         .arg(d.path().join("p"))
         .assert()
-        .failure()
+        .code(2)
         .stderr(contains("no *_trajectories.json"));
 }

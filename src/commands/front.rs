@@ -141,7 +141,7 @@ fn solve(
 
 pub fn run(a: FrontArgs) -> Result<ExitCode> {
     let archs = parse_archs(&a.arch)?;
-    let strategies = trajectory::requested(&a)?;
+    let strategies = trajectory::requested(&a);
     let params = load_params(&a.model, Convention::Fair)?;
     let settings = settings_from(&a.model, &a.grid)?;
     let mission = load_mission(&a.file, &settings)?;

@@ -7,19 +7,14 @@ use h2hev::mission::Mission;
 use h2hev::report::trajectory_plots::plot_folder;
 use h2hev::simulate::Simulation;
 use h2hev::trajectory::{
-    compute, files, parse_strategies, Strategy, TraceInput, Trajectory, TrajectoryManifest,
+    compute, files, unique, Strategy, TraceInput, Trajectory, TrajectoryManifest,
 };
 use h2hev::vehicle::{Convention, VehicleParams};
 use std::path::{Path, PathBuf};
 
-/// The strategies of `--trajectories` and `--weight`; they need `--out` or `--json`.
-pub fn requested(a: &FrontArgs) -> Result<Vec<Strategy>> {
-    let s = parse_strategies(a.trajectories.as_deref(), &a.weight)?;
-    anyhow::ensure!(
-        s.is_empty() || a.out.is_some() || a.json,
-        "--trajectories/--weight write CSV files into --out DIR or print them with --json; give one of them"
-    );
-    Ok(s)
+/// The strategies of `--trajectories` and `--weight`, without repetitions.
+pub fn requested(a: &FrontArgs) -> Vec<Strategy> {
+    unique(a.trajectories.iter().chain(&a.weight).copied())
 }
 
 /// The trajectories of `strategies` on the front of `r` (the candidates

@@ -267,7 +267,15 @@ fn verify_detects_each_broken_invariant() {
 
 #[test]
 fn strategies_parse_from_names_and_weights_without_repetition() {
-    let s = parse_strategies(Some("star, tri,equal_nox,min_nox,star"), &[10.0, 10.0]).unwrap();
+    let named: Vec<Strategy> = "star,tri,equal_nox,min_nox,star"
+        .split(',')
+        .map(|n| n.parse().unwrap())
+        .collect();
+    let weights = [
+        Strategy::weight(10.0).unwrap(),
+        Strategy::weight(10.0).unwrap(),
+    ];
+    let s = unique(named.into_iter().chain(weights));
     assert_eq!(
         s,
         [
@@ -282,14 +290,11 @@ fn strategies_parse_from_names_and_weights_without_repetition() {
     for (i, n) in STRATEGY_NAMES.iter().enumerate() {
         assert_eq!(s[i].name(), *n);
     }
-    let e = parse_strategies(Some("star,sq"), &[]).unwrap_err();
-    assert!(
-        e.to_string().contains("`sq`") && e.to_string().contains("min_nox"),
-        "{e}"
-    );
-    let e = parse_strategies(None, &[-1.0]).unwrap_err();
-    assert!(e.to_string().contains("--weight -1"), "{e}");
-    assert!(parse_strategies(None, &[f64::NAN]).is_err());
+    let e = "sq".parse::<Strategy>().unwrap_err().to_string();
+    assert!(e.contains("`sq`") && e.contains("min_nox"), "{e}");
+    let e = Strategy::weight(-1.0).unwrap_err().to_string();
+    assert!(e.starts_with("-1: expected a NOx weight"), "{e}");
+    assert!(Strategy::weight(f64::NAN).is_err() && Strategy::weight(f64::INFINITY).is_err());
 }
 
 fn point(weight: f64, h2_g: f64, nox_g: f64) -> OperatingPoint {
