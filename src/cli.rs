@@ -2,6 +2,7 @@
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use h2hev::study::Shard;
+use h2hev::trajectory::{Strategy, TrajectoryError};
 use h2hev::vehicle::{Arch, Convention};
 use std::path::PathBuf;
 
@@ -38,7 +39,7 @@ pub enum Command {
     Table(TableArgs),
     /// Statistics over studies (cities): bootstrap intervals, missions needed, regressions on mission features, figures.
     Analyse(AnalyseArgs),
-    /// SVG plots of fronts, studies and engine operating points.
+    /// Plots of fronts, studies, engine operating points and trajectories.
     #[command(subcommand)]
     Plot(PlotCommand),
     /// The paper's study: WLTC fronts, equal-NOx comparisons and Table 5 (report in --out).
@@ -276,6 +277,7 @@ pub struct SimulateArgs {
 
 /// `h2hev front`
 #[derive(Args, Debug)]
+#[command(group(clap::ArgGroup::new("output").args(["out", "json"]).multiple(true)))]
 pub struct FrontArgs {
     /// Cycle file: h2hev CSV, FASTSim 2/3 CSV, SUMO FCD XML or
     /// emissionsDrivingCycle timeline (README "Formats").
@@ -300,6 +302,15 @@ pub struct FrontArgs {
     /// Also solve on a grid refined by 2 in every direction and report the KPI changes.
     #[arg(long)]
     pub check_convergence: bool,
+    /// Also trace these calibrations stage by stage (comma-separated: star,
+    /// tri, equal_nox, min_nox): one CSV per architecture and strategy in
+    /// <out>/trajectories/ and the rows under `trajectories` in --json.
+    #[arg(long, value_name = "NAMES", value_delimiter = ',', value_parser = parse_strategy, requires = "output")]
+    pub trajectories: Vec<Strategy>,
+    /// Also trace the optimum of this NOx weight λ_N (g H2 per g NOx, >= 0;
+    /// repeatable), like --trajectories.
+    #[arg(long, value_name = "W", value_parser = parse_weight, requires = "output")]
+    pub weight: Vec<Strategy>,
     /// Model options.
     #[command(flatten)]
     pub model: ModelArgs,
@@ -319,6 +330,18 @@ Resume: --resume needs the same --arch, --shard, grid, vehicle parameters and fi
 the manifest (a changed file is named with both hashes); a mission whose cycle file changed is \
 evaluated again; an absent or empty folder starts afresh; a folder with results but no \
 manifest.json is refused.";
+
+fn parse_strategy(s: &str) -> Result<Strategy, String> {
+    s.trim().parse().map_err(|e: TrajectoryError| e.to_string())
+}
+
+fn parse_weight(s: &str) -> Result<Strategy, String> {
+    let w: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{s}`: expected a number (g H2 per g NOx)"))?;
+    Strategy::weight(w).map_err(|e| e.to_string())
+}
 
 /// `h2hev study`
 #[derive(Args, Debug)]
@@ -489,6 +512,22 @@ pub enum PlotCommand {
         /// Grid options.
         #[command(flatten)]
         grid: GridArgs,
+    },
+    /// Figures (SVG and PNG) of the trajectories of `front --trajectories`:
+    /// engine points on the efficiency and NOx maps, parallel-mode torque
+    /// split, SoC over time, EV-mode energy.
+    Trajectories {
+        /// Folder of `front --out` (or its trajectories/ subfolder).
+        dir: PathBuf,
+        /// Output folder for the figures.
+        #[arg(long)]
+        out: PathBuf,
+        /// Vehicle file of the maps (default: the one the trajectories were computed with).
+        #[arg(long)]
+        vehicle: Option<PathBuf>,
+        /// Modelling convention (default: the one the trajectories were computed with).
+        #[arg(long, value_enum)]
+        convention: Option<Convention>,
     },
 }
 

@@ -31,7 +31,10 @@ use crate::mission::{Mission, WheelDemand};
 use prune::pareto_3d;
 use serde::{Deserialize, Serialize};
 
+mod drivetrain;
 mod prune;
+
+pub use drivetrain::Drivetrain;
 
 /// Resolution of the control discretisation.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
