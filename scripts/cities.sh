@@ -18,6 +18,7 @@
 #
 # Knobs (environment variables):
 #   MISSIONS=250       missions per city
+#   CITIES="monaco andorra bayreuth berlin"   the cities, a subset of these four
 #   SEED=1             SUMO and demand seed
 #   ARCH=mixed         architectures of the studies
 #   GRID=""            extra grid options of the studies (default: the converged grid)
@@ -41,8 +42,15 @@ GRID="${GRID:-}"
 OUT="${OUT:-results/cities}"
 THREADS="${THREADS:-0}"
 bin="${H2HEV_BIN:-target/release/h2hev}"
-cities=(monaco andorra bayreuth berlin)
 declare -A demand=([monaco]=1 [andorra]=0.05 [bayreuth]=0.2 [berlin]=1)
+read -r -a cities <<< "${CITIES:-monaco andorra bayreuth berlin}"
+[ ${#cities[@]} -gt 0 ] || { echo "cities.sh: CITIES is empty; name at least one of: ${!demand[*]}" >&2; exit 2; }
+for city in "${cities[@]}"; do
+    [ -n "${demand[$city]:-}" ] || {
+        echo "cities.sh: CITIES names '$city', which has no demand setting; expected a subset of: monaco andorra bayreuth berlin" >&2
+        exit 2
+    }
+done
 driver=(--car-following eidm --accel 1.2 --decel 2.5 --tau 1.5)
 
 # shellcheck source=scripts/steps.sh
@@ -62,7 +70,10 @@ else
 fi
 rm -rf "$OUT"
 mkdir -p "$OUT"
-[ -n "$findings" ] && printf '%s\n' "$findings" > "$OUT/findings.md"
+if [ -n "$findings" ]; then
+    printf '%s\n' "$findings" > "$OUT/findings.md"
+    echo "cities.sh: $OUT/findings.md was written for the previous run and is kept; check its numbers against the new tables" >&2
+fi
 
 for city in "${cities[@]}"; do
     step "$city: generate $MISSIONS missions (seed $SEED)"
@@ -97,9 +108,11 @@ timing_report > "$OUT/timing.txt"
 {
     echo "# The study across cities"
     echo
-    echo "Written by \`bash scripts/cities.sh\` (MISSIONS=$MISSIONS, SEED=$SEED, ARCH=$ARCH,"
+    echo "Written by \`bash scripts/cities.sh\` (CITIES=\"${cities[*]}\", MISSIONS=$MISSIONS, SEED=$SEED, ARCH=$ARCH,"
     echo "GRID=\"$GRID\"; driver model EIDM, accel 1.2 m/s², decel 2.5 m/s², tau 1.5 s;"
-    echo "demand: Monaco 1, Andorra 0.05, Bayreuth 0.2, Berlin 1)."
+    demands=()
+    for city in "${cities[@]}"; do demands+=("$city ${demand[$city]}"); done
+    echo "demand: $(IFS=,; echo "${demands[*]}" | sed 's/,/, /g'))."
     echo "Wall time $(printf '%.0f' "$total") s; per step in [timing.txt](timing.txt)."
     echo
     if [ -f "$OUT/findings.md" ]; then cat "$OUT/findings.md"; echo; fi

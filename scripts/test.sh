@@ -2,6 +2,7 @@
 # All tests of h2hev: formatting, lints, the Python bridge tests (real SUMO)
 # and the Rust tests (unit, integration, CLI; with the `sumo` feature they
 # run libsumo for real). Installs what it needs (the pinned SUMO venv).
+# Then a small seeded run of scripts/cities.sh (scripts/test_cities.sh).
 # With H2HEV_TEST_SLURM=1 also a sharded study on a real one-node Slurm
 # (scripts/test_slurm.sh; installs slurm-wlm and munge when missing).
 set -euo pipefail
@@ -28,6 +29,9 @@ step "Python bridge tests"
 
 step "cargo test --release --features sumo"
 cargo test --release --features sumo
+
+step "The study across cities, small and seeded (scripts/test_cities.sh)"
+H2HEV_BIN=target/release/h2hev bash scripts/test_cities.sh
 
 if [[ ${H2HEV_TEST_SLURM:-0} == 1 ]]; then
     step "Slurm: a sharded study on a one-node cluster (scripts/test_slurm.sh)"
