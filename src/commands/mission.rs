@@ -62,13 +62,25 @@ pub fn run(a: MissionArgs) -> Result<ExitCode> {
 
 fn print_features(rows: &[Row]) {
     println!(
-        "{:<28} {:>8} {:>9} {:>7} {:>7} {:>5} {:>7} {:>8} {:>6} {:>5}",
-        "mission", "dur_s", "dist_km", "v_kmh", "vmov", "stops", "stand%", "gain_m", "maxg%", "RPA"
+        "{:<28} {:>8} {:>9} {:>7} {:>7} {:>5} {:>7} {:>8} {:>6} {:>5} {:>6} {:>6} {:>6}",
+        "mission",
+        "dur_s",
+        "dist_km",
+        "v_kmh",
+        "vmov",
+        "stops",
+        "stand%",
+        "gain_m",
+        "maxg%",
+        "RPA",
+        "urb%",
+        "rur%",
+        "mwy%"
     );
     for r in rows {
         let f = r.features;
         println!(
-            "{:<28} {:>8.0} {:>9.3} {:>7.1} {:>7.1} {:>5} {:>7.1} {:>8.1} {:>6.1} {:>5.3}",
+            "{:<28} {:>8.0} {:>9.3} {:>7.1} {:>7.1} {:>5} {:>7.1} {:>8.1} {:>6.1} {:>5.3} {:>6.1} {:>6.1} {:>6.1}",
             r.mission,
             f.duration_s,
             f.distance_m / 1e3,
@@ -78,7 +90,10 @@ fn print_features(rows: &[Row]) {
             f.standstill_share * 100.0,
             f.elevation_gain_m,
             f.max_grade_pct,
-            f.rpa_mps2
+            f.rpa_mps2,
+            f.urban_share * 100.0,
+            f.rural_share * 100.0,
+            f.motorway_share * 100.0
         );
     }
 }
