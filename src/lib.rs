@@ -9,6 +9,7 @@ pub mod analyse;
 pub mod bench;
 pub mod calibrate;
 pub mod components;
+pub mod csv_text;
 pub mod cycle;
 pub mod dp;
 pub mod evaluate;

@@ -405,12 +405,7 @@ impl FrontRow {
 /// Reads the rows of a front CSV; the error says what is wrong (with the
 /// line), for the caller to name the file.
 pub fn parse_front_csv(text: &str) -> Result<Vec<FrontRow>, String> {
-    let mut rdr = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .from_reader(text.as_bytes());
-    rdr.deserialize()
-        .map(|r| r.map_err(|e| e.to_string()))
-        .collect()
+    crate::csv_text::parse_rows(text)
 }
 
 impl Front {
@@ -437,8 +432,7 @@ impl Front {
         for r in self.rows(h2_0_g, nox_0_g) {
             w.serialize(r).expect("serialising to memory cannot fail");
         }
-        let bytes = w.into_inner().expect("writing to memory cannot fail");
-        String::from_utf8(bytes).expect("CSV of UTF-8 fields is UTF-8")
+        crate::csv_text::finish(w)
     }
 }
 

@@ -15,6 +15,7 @@ use super::features::Feature;
 use super::stats::{groups, kpi_stats, regressions, KpiStats, Regression};
 use super::studies::Study;
 use super::{AnalyseConfig, AnalyseError};
+use crate::csv_text::to_csv;
 use crate::fsutil::write_atomic;
 use crate::report::tables::{pct, Cell, Column, Format, Table};
 use crate::study::KpiColumn;
@@ -377,14 +378,6 @@ fn markdown(a: &Analysis) -> String {
     s
 }
 
-fn csv_text<T: Serialize>(rows: impl IntoIterator<Item = T>) -> String {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    for r in rows {
-        w.serialize(r).expect("serialising to memory cannot fail");
-    }
-    String::from_utf8(w.into_inner().expect("in memory")).expect("CSV of UTF-8 is UTF-8")
-}
-
 #[derive(Serialize)]
 struct StatsCsv<'a> {
     scope: &'a str,
@@ -406,7 +399,7 @@ struct StatsCsv<'a> {
 }
 
 fn stats_csv(a: &Analysis) -> String {
-    csv_text(a.kpi_stats.iter().map(|k| StatsCsv {
+    to_csv(a.kpi_stats.iter().map(|k| StatsCsv {
         scope: &k.scope,
         arch: k.arch,
         kpi: k.kpi.column(),
@@ -505,7 +498,7 @@ fn regression_csv(regs: &[Regression]) -> String {
             });
         }
     }
-    csv_text(rows)
+    to_csv(rows)
 }
 
 /// The leading columns of `features.csv`.
@@ -528,7 +521,7 @@ struct KpiColumns {
 /// One record per row: key, features, KPIs (a tuple of flat structs is
 /// one CSV record).
 fn features_csv(studies: &[Study]) -> String {
-    csv_text(studies.iter().flat_map(|s| {
+    to_csv(studies.iter().flat_map(|s| {
         s.rows.iter().zip(&s.features).map(|(r, f)| {
             let key = FeaturesKey {
                 scope: &s.label,

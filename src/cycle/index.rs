@@ -152,8 +152,7 @@ impl IndexRow {
             .from_writer(Vec::new());
         w.serialize(self)
             .expect("serialising to memory cannot fail");
-        String::from_utf8(w.into_inner().expect("writing to memory cannot fail"))
-            .expect("CSV of UTF-8 fields is UTF-8")
+        crate::csv_text::finish(w)
     }
 }
 

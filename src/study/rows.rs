@@ -142,8 +142,7 @@ pub fn rows_to_csv(rows: &[StudyRow]) -> String {
         w.serialize(r.record())
             .expect("serialising to memory cannot fail");
     }
-    let bytes = w.into_inner().expect("writing to memory cannot fail");
-    String::from_utf8(bytes).expect("CSV of UTF-8 fields is UTF-8")
+    crate::csv_text::finish(w)
 }
 
 /// Parses rows written by [`rows_to_csv`]; `source` names the text in errors.

@@ -216,21 +216,11 @@ pub fn ev_energy_j(rows: &[TrajectoryRow], dt_s: f64) -> f64 {
 /// The rows as CSV with a header ([`TrajectoryRow`]'s fields; floats in
 /// their shortest round-trip form).
 pub fn to_csv(rows: &[TrajectoryRow]) -> String {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    for r in rows {
-        w.serialize(r).expect("serialising to memory cannot fail");
-    }
-    let bytes = w.into_inner().expect("writing to memory cannot fail");
-    String::from_utf8(bytes).expect("CSV of UTF-8 fields is UTF-8")
+    crate::csv_text::to_csv(rows)
 }
 
 /// Reads the rows of a trajectory CSV; the error names the line, for the
 /// caller to name the file.
 pub fn parse_csv(text: &str) -> Result<Vec<TrajectoryRow>, String> {
-    let mut rdr = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .from_reader(text.as_bytes());
-    rdr.deserialize()
-        .map(|r| r.map_err(|e| e.to_string()))
-        .collect()
+    crate::csv_text::parse_rows(text)
 }
