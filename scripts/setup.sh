@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
-# Create (or refresh) the project's Python environment with a pinned SUMO.
+# Create (or refresh) the project's Python environment with a pinned SUMO
+# and the Python module `h2hev` (python/, built with maturin).
 #
 #   bash scripts/setup.sh        # creates <repo>/.venv, writes .venv/sumo-env.sh
 #   source .venv/sumo-env.sh     # exports SUMO_HOME, PROJ_LIB, PROJ_DATA, PATH
 #
-# Idempotent: a stamp file holds the sha256 of scripts/requirements-sumo.txt;
-# when it matches and the packages import, nothing is reinstalled.
+# Idempotent: stamp files hold the sha256 of scripts/requirements-sumo.txt,
+# scripts/requirements-python.txt and of the module's wheel; when they match
+# and the packages import, nothing is reinstalled (cargo rebuilds the module
+# only when its sources changed).
 set -euo pipefail
 
 die() { echo "setup.sh: error: $*" >&2; exit 1; }
@@ -65,6 +68,42 @@ if [[ "$(cat "$envfile" 2>/dev/null || true)" != "$env_text" ]]; then
     printf '%s\n' "$env_text" > "$envfile"
 fi
 
+# The Python module `h2hev` (python/, pyo3): its pinned tools, then the
+# module itself, built by maturin against this venv's Python. It has its own
+# target folder: maturin sets PYO3_* variables that would otherwise make
+# cargo rebuild pyo3 and the crate at every switch with `cargo test`.
+pyreq="$repo_root/scripts/requirements-python.txt"
+pystamp="$venv/.python-requirements.sha256"
+[[ -f "$pyreq" ]] || die "missing $pyreq"
+want_hash="$(sha256sum "$pyreq" | cut -d' ' -f1)"
+have_hash="$(cat "$pystamp" 2>/dev/null || true)"
+if [[ "$want_hash" != "$have_hash" ]] || ! "$venv/bin/python" -c "import maturin, numpy, pytest" >/dev/null 2>&1; then
+    echo "setup.sh: installing the pinned module tools from $pyreq" >&2
+    "$venv/bin/python" -m pip install --disable-pip-version-check -q -r "$pyreq" \
+        || die "pip install -r $pyreq failed (is PyPI reachable?)"
+    echo "$want_hash" > "$pystamp"
+fi
+command -v cargo >/dev/null 2>&1 || die "cargo not found; install Rust (rustup) to build the Python module"
+wheels="$repo_root/target/python/wheels"
+rm -f "$wheels"/h2hev-*.whl
+CARGO_TARGET_DIR="$repo_root/target/python" "$venv/bin/maturin" build --release --locked \
+    --manifest-path "$repo_root/python/Cargo.toml" --interpreter "$venv/bin/python" \
+    --compatibility linux --strip --out "$wheels" \
+    || die "building the Python module (maturin build) failed"
+wheel="$(ls "$wheels"/h2hev-*.whl)"
+# The wheel's bytes change at every packing; the library in it changes only
+# when cargo rebuilt it.
+modstamp="$venv/.h2hev-module.sha256"
+want_hash="$(sha256sum "$repo_root/target/python/release/libh2hev_py.so" | cut -d' ' -f1)"
+have_hash="$(cat "$modstamp" 2>/dev/null || true)"
+if [[ "$want_hash" != "$have_hash" ]] || ! "$venv/bin/python" -c "import h2hev" >/dev/null 2>&1; then
+    "$venv/bin/python" -m pip install --disable-pip-version-check -q --no-deps --force-reinstall "$wheel" \
+        || die "pip install $wheel failed"
+    "$venv/bin/python" -c "import h2hev" || die "the Python module h2hev installed but does not import"
+    echo "$want_hash" > "$modstamp"
+fi
+
 echo "setup.sh: ok: $version" >&2
+echo "setup.sh: Python module: $("$venv/bin/python" -c 'import h2hev; print("h2hev", h2hev.__version__, "from", h2hev.__file__)')" >&2
 echo "setup.sh: environment file $envfile" >&2
 cat "$envfile" | grep '^export'
