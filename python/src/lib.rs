@@ -90,7 +90,7 @@ fn front<'py>(
     grade_window_m: Option<f64>,
     grid: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyList>> {
-    let archs = arch.map_or(Ok(h2hev::vehicle::Arch::HYBRIDS.to_vec()), |a| a.hybrids())?;
+    let archs = options::archs(arch)?;
     let cycle = cycle.cycle(py)?;
     let params = options::params(vehicle.as_ref(), convention.as_deref())?;
     let settings = options::settings(grade_window_m, grid)?;
@@ -159,7 +159,7 @@ fn study<'py>(
     .map_err(|e| PyValueError::new_err(format!("shard: {e}")))?;
     let cfg = StudyConfig {
         out_dir: out.clone(),
-        archs: arch.map_or(Ok(h2hev::vehicle::Arch::HYBRIDS.to_vec()), |a| a.hybrids())?,
+        archs: options::archs(arch)?,
         params: options::params(vehicle.as_ref(), convention.as_deref())?,
         vehicle_file: vehicle,
         settings: options::settings(grade_window_m, grid)?,

@@ -37,6 +37,11 @@ pub enum ArchArg {
     List(Vec<String>),
 }
 
+/// The hybrids of an `arch` argument (None: all of them).
+pub fn archs(arch: Option<ArchArg>) -> PyResult<Vec<Arch>> {
+    arch.map_or(Ok(Arch::HYBRIDS.to_vec()), |a| a.hybrids())
+}
+
 impl ArchArg {
     /// The hybrids named, in the order given.
     pub fn hybrids(&self) -> PyResult<Vec<Arch>> {
