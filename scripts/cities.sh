@@ -57,7 +57,7 @@ driver=(--car-following eidm --accel 1.2 --decel 2.5 --tau 1.5)
 source scripts/steps.sh
 
 step "Python environment and build"
-bash scripts/setup.sh
+bash scripts/setup.sh --sumo-only
 # shellcheck disable=SC1091
 source .venv/sumo-env.sh
 [ -n "${H2HEV_BIN:-}" ] || cargo build --release --features sumo

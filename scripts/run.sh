@@ -44,7 +44,7 @@ bin="target/release/h2hev"
 source scripts/steps.sh
 
 step "Python environment with the pinned SUMO (scripts/setup.sh)"
-bash scripts/setup.sh
+bash scripts/setup.sh --sumo-only
 # shellcheck disable=SC1091
 source .venv/sumo-env.sh
 done_step "setup"

@@ -3,6 +3,7 @@
 # and the Python module `h2hev` (python/, built with maturin).
 #
 #   bash scripts/setup.sh        # creates <repo>/.venv, writes .venv/sumo-env.sh
+#   bash scripts/setup.sh --sumo-only   # the same without the Python module
 #   source .venv/sumo-env.sh     # exports SUMO_HOME, PROJ_LIB, PROJ_DATA, PATH
 #
 # Idempotent: stamp files hold the sha256 of scripts/requirements-sumo.txt,
@@ -12,6 +13,13 @@
 set -euo pipefail
 
 die() { echo "setup.sh: error: $*" >&2; exit 1; }
+
+module=1
+case "${1:-}" in
+    "") ;;
+    --sumo-only) module=0 ;;
+    *) die "unknown argument '$1'; expected none or --sumo-only" ;;
+esac
 
 repo_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 req="$repo_root/scripts/requirements-sumo.txt"
@@ -66,6 +74,12 @@ EOF
 # Rewritten only when it changes (re-running setup.sh touches nothing).
 if [[ "$(cat "$envfile" 2>/dev/null || true)" != "$env_text" ]]; then
     printf '%s\n' "$env_text" > "$envfile"
+fi
+
+if [[ $module == 0 ]]; then
+    echo "setup.sh: ok: $version (--sumo-only: the Python module is not built)" >&2
+    echo "setup.sh: environment file $envfile" >&2
+    exit 0
 fi
 
 # The Python module `h2hev` (python/, pyo3): its pinned tools, then the
