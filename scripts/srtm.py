@@ -1,4 +1,4 @@
-"""SRTM3 tiles: read a zipped .hgt, fill its voids, write a GeoTIFF netconvert reads.
+"""SRTM3 tiles: read a .hgt (or zipped .hgt), fill its voids, write a GeoTIFF netconvert reads.
 
 An SRTM3 tile `NyyExxx.hgt` holds 1201 x 1201 big-endian int16 heights (m) on a
 3 arc-second grid, rows from north to south; sample (r, c) lies at
@@ -46,23 +46,44 @@ def tile_corner(name: str) -> tuple[int, int]:
     return lat, lon
 
 
-def read_hgt_zip(path: Path) -> Tile:
-    """Read the single .hgt member of a zip file."""
+def tile_name(lat0: int, lon0: int) -> str:
+    """The tile name `NyyExxx` of the tile with south-west corner (lat0, lon0)."""
+    return f"{'N' if lat0 >= 0 else 'S'}{abs(lat0):02d}{'E' if lon0 >= 0 else 'W'}{abs(lon0):03d}"
+
+
+def hgt_member(path: Path) -> str:
+    """The name of the single .hgt member of a zip file."""
     with zipfile.ZipFile(path) as zf:
         members = [n for n in zf.namelist() if n.endswith(".hgt")]
-        if len(members) != 1:
-            raise ValueError(f"{path}: expected one .hgt member, found {members}")
-        raw = zf.read(members[0])
+    if len(members) != 1:
+        raise ValueError(f"{path}: expected one .hgt member, found {members}")
+    return members[0]
+
+
+def read_hgt(path: Path) -> Tile:
+    """Read an SRTM3 tile from a `.hgt` file or the single .hgt member of a `.hgt.zip`.
+
+    The tile's position comes from its name (`N42E001.hgt`: the member's name
+    in a zip, the file's name otherwise).
+    """
+    path = Path(path)
+    if path.name.endswith(".zip"):
+        member = hgt_member(path)
+        with zipfile.ZipFile(path) as zf:
+            raw = zf.read(member)
+    else:
+        member, raw = path.name, path.read_bytes()
     if len(raw) != 2 * SAMPLES * SAMPLES:
-        raise ValueError(f"{path}: {members[0]} has {len(raw)} bytes, an SRTM3 tile has "
-                         f"{2 * SAMPLES * SAMPLES}")
+        raise ValueError(f"{path}: {member} has {len(raw)} bytes, an SRTM3 tile (3 arc-second, "
+                         f"{SAMPLES} x {SAMPLES}) has {2 * SAMPLES * SAMPLES}; SRTM1 (1 arc-second) "
+                         f"tiles are not supported")
     heights = array("h")
     heights.frombytes(raw)
     if heights.itemsize != 2:
         raise RuntimeError("array('h') is not 16 bit on this platform")
     if struct.pack("=h", 1) == struct.pack("<h", 1):
         heights.byteswap()  # .hgt is big-endian
-    lat0, lon0 = tile_corner(Path(members[0]).name)
+    lat0, lon0 = tile_corner(Path(member).name)
     return Tile(lat0, lon0, heights)
 
 
@@ -154,9 +175,9 @@ def write_geotiff(tile: Tile, path: Path) -> None:
     path.write_bytes(b"II*\0" + struct.pack("<I", ifd_offset) + data + ifd + extra)
 
 
-def void_filled_geotiff(hgt_zip: Path, out: Path) -> tuple[int, int]:
-    """Read `hgt_zip`, fill its voids, write `out`; return (voids, iterations)."""
-    tile = read_hgt_zip(hgt_zip)
+def void_filled_geotiff(hgt: Path, out: Path) -> tuple[int, int]:
+    """Read `hgt` (.hgt or .hgt.zip), fill its voids, write `out`; return (voids, iterations)."""
+    tile = read_hgt(hgt)
     voids = tile.voids()
     iterations = fill_voids(tile)
     write_geotiff(tile, out)
