@@ -21,8 +21,8 @@ def lane_allows_passenger(lane: ET.Element) -> bool:
     return disallow is None or "passenger" not in disallow.split()
 
 
-def lane_segments(net_path: Path):
-    """Yield (horizontal length m, |grade| %) of every car-lane shape segment."""
+def car_lane_shapes(net_path: Path):
+    """Yield the shape string of every non-internal lane that admits passenger cars."""
     opener = gzip.open if str(net_path).endswith(".gz") else open
     with opener(net_path, "rb") as fh:
         for _, elem in ET.iterparse(fh, events=("end",)):
@@ -31,8 +31,21 @@ def lane_segments(net_path: Path):
             if elem.get("function") is None:
                 for lane in elem.iter("lane"):
                     if lane_allows_passenger(lane):
-                        yield from shape_segments(lane.get("shape"))
+                        yield lane.get("shape")
             elem.clear()
+
+
+def lane_segments(net_path: Path):
+    """Yield (horizontal length m, |grade| %) of every car-lane shape segment."""
+    for shape in car_lane_shapes(net_path):
+        yield from shape_segments(shape)
+
+
+def height_range(net_path: Path) -> tuple[float, float]:
+    """Lowest and highest z (m) of the car-lane shape points (0 for 2-D shapes)."""
+    zs = [float(c[2]) if len(c) > 2 else 0.0 for shape in car_lane_shapes(net_path)
+          for c in (tok.split(",") for tok in shape.split())]
+    return min(zs), max(zs)
 
 
 def shape_segments(shape: str):
