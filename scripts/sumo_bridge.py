@@ -29,16 +29,21 @@ import random
 import re
 import sys
 import tempfile
-from array import array
 from dataclasses import dataclass, field
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from sumo_driver import CAR_FOLLOWING_MODELS, Driver, driver_of  # noqa: E402
+from sumo_driver import (  # noqa: E402
+    CAR_FOLLOWING_MODELS, VTYPE_ID, Driver, UserVType, additional_xml, driver_of, read_vtype_file,
+    vtype_arg)
+from sumo_own import (  # noqa: E402
+    OwnDemand, check_missions, check_unique_ids, own_demand, own_sumo_extra, record_own,
+    simulated_s)
 from sumo_output import (  # noqa: E402,F401  (re-exported: the bridge's file helpers)
     CSV_HEADER, INDEX_HEADER, SUMO_VERSION, count_stops, cycle_text, elevation_gain, index_row,
     mission_id, write_cycle, write_outputs)
 from sumo_places import PlacePlan, PlaceRouter, place_index, place_plan  # noqa: E402
+from sumo_trace import MAX_ACCEL_MPS2, Trace, mission_record, peak_acceleration  # noqa: E402,F401
 
 # Missions: target travel time drawn uniformly from this range (s) ...
 MISSION_TARGET_S = (600.0, 2400.0)
@@ -62,11 +67,6 @@ AUTO_TAIL_FREE_FLOW_FACTOR = 3.0
 MAX_DURATION_S = 6.0 * 3600.0
 # Edges shorter than this are not used as origin or destination (m).
 MIN_END_EDGE_M = 30.0
-# Highest |acceleration| of a kept mission, m/s²: the cycle reader's limit
-# (MAX_ACCEL_MPS2 in src/cycle/validate.rs). SUMO's emergency braking (to
-# avoid a collision) exceeds it; such missions are dropped.
-MAX_ACCEL_MPS2 = 6.0
-
 # Networks whose heights are not the real terrain, and what they are instead: the
 # note is written into every cycle file of such a network (`# terrain: ...`).
 TERRAIN_NOTES = {
@@ -301,15 +301,15 @@ def background_trips(sumo, net: RoadNet, rng: random.Random, demand: float,
     return trips
 
 
-def insert(sumo, trip: Trip, stop_lane: int | None = None) -> None:
-    """Add a trip: standing start; braking to 0 at the arrival position.
+def insert(sumo, trip: Trip, stop_lane: int | None = None, type_id: str = VTYPE_ID) -> None:
+    """Add a trip of vType `type_id`: standing start; braking to 0 at the arrival position.
 
     With `stop_lane` the vehicle also makes a 1 s stop on that lane at its
     arrival position, so it surely stands before it leaves the network.
     """
     route_id = f"r_{trip.vehicle_id}"
     sumo.route.add(route_id, trip.edges)
-    sumo.vehicle.add(trip.vehicle_id, route_id, typeID="DEFAULT_VEHTYPE",
+    sumo.vehicle.add(trip.vehicle_id, route_id, typeID=type_id,
                      depart=f"{trip.depart_s:.0f}", departLane="best",
                      departPos=f"{trip.depart_pos:.2f}", departSpeed="0",
                      arrivalPos=f"{trip.arrival_pos:.2f}", arrivalSpeed="0")
@@ -319,47 +319,6 @@ def insert(sumo, trip: Trip, stop_lane: int | None = None) -> None:
 
 
 # --------------------------------------------------------------------------- recording
-
-@dataclass
-class Trace:
-    """1 Hz samples of one mission vehicle."""
-    depart_s: float
-    time_s: array = field(default_factory=lambda: array("d"))
-    speed_mps: array = field(default_factory=lambda: array("d"))
-    x_m: array = field(default_factory=lambda: array("d"))
-    y_m: array = field(default_factory=lambda: array("d"))
-    altitude_m: array = field(default_factory=lambda: array("d"))
-    slope_deg: array = field(default_factory=lambda: array("d"))
-    distance_m: array = field(default_factory=lambda: array("d"))
-    lane_pos_m: float = 0.0
-
-    def sample(self, sumo, vid: str, now: float) -> None:
-        """Append the vehicle's current state."""
-        x, y, z = sumo.vehicle.getPosition3D(vid)
-        self.time_s.append(now - self.depart_s)
-        self.speed_mps.append(sumo.vehicle.getSpeed(vid))
-        self.x_m.append(x)
-        self.y_m.append(y)
-        self.altitude_m.append(z)
-        self.slope_deg.append(sumo.vehicle.getSlope(vid))
-        self.distance_m.append(sumo.vehicle.getDistance(vid))
-        self.lane_pos_m = sumo.vehicle.getLanePosition(vid)
-
-    def close_at_standstill(self, arrival_pos: float) -> None:
-        """After arrival: add a final 0-speed sample when the last one still moves.
-
-        SUMO removes a vehicle braking for arrivalSpeed=0 as it reaches the
-        arrival position, typically below 1 m/s; the remaining metres are added.
-        """
-        if self.speed_mps[-1] <= 0.0:
-            return
-        rest = max(0.0, arrival_pos - self.lane_pos_m)
-        for arr, val in ((self.time_s, self.time_s[-1] + 1.0), (self.speed_mps, 0.0),
-                         (self.x_m, self.x_m[-1]), (self.y_m, self.y_m[-1]),
-                         (self.altitude_m, self.altitude_m[-1]), (self.slope_deg, self.slope_deg[-1]),
-                         (self.distance_m, self.distance_m[-1] + rest)):
-            arr.append(val)
-
 
 @dataclass
 class RunState:
@@ -393,51 +352,45 @@ def step(sumo, state: RunState) -> None:
             trace.sample(sumo, vid, now)
 
 
-def peak_acceleration(trace: Trace) -> float:
-    """Largest |Δv/Δt| between consecutive samples, on the speeds as written (4 decimals)."""
-    speeds = [float(f"{v:.4f}") for v in trace.speed_mps]
-    return max((abs(v1 - v0) / (t1 - t0) for v0, v1, t0, t1 in
-                zip(speeds, speeds[1:], trace.time_s, trace.time_s[1:])), default=0.0)
-
-
-def sumo_args(net_file: Path, seed: int, log_path: str, vtype_file: str | None = None) -> list[str]:
-    """Command line for the in-process SUMO (with the driver's vType file, if any)."""
-    extra = ["--additional-files", vtype_file] if vtype_file else []
+def sumo_args(net_file: Path, seed: int, log_path: str, extra=()) -> list[str]:
+    """Command line for the in-process SUMO; `extra` (vType, route files) follows `-n NET`."""
     return ["sumo", "-n", str(net_file), *extra, "--step-length", "1", "--seed", str(seed),
             "--no-step-log", "--duration-log.disable", "--no-warnings",
             "--log", log_path, "--collision.action", "warn", "--threads", "1"]
 
 
-def extra_metadata(name: str, driver: Driver) -> list[tuple[str, str]]:
-    """The `# key: value` lines a network's cycle files carry after `# route`."""
+def extra_metadata(name: str, driver: Driver, user_vtype: UserVType | None = None,
+                   demand: str | None = None) -> list[tuple[str, str]]:
+    """The `# key: value` lines a network's cycle files carry after `# route`.
+
+    terrain (a network without real heights), driver (options given), vtype
+    (the missions' type from a file), demand (a user's route files or
+    configuration, by file name).
+    """
     out = []
     if name in TERRAIN_NOTES:
         out.append(("terrain", TERRAIN_NOTES[name]))
     if not driver.is_default():
         out.append(("driver", driver.describe()))
+    if user_vtype is not None:
+        out.append(("vtype", user_vtype.describe()))
+    if demand is not None:
+        out.append(("demand", demand))
     return out
 
 
-def start_sumo(sumo, net_file: Path, seed: int, log_path: str, driver: Driver) -> None:
-    """Start SUMO; a driver other than the default goes in through a temporary vType file."""
-    if driver.is_default():
+def start_sumo(sumo, net_file: Path, seed: int, log_path: str, additional: str | None) -> None:
+    """Start SUMO; vehicle types other than the default go in through a temporary file."""
+    if additional is None:
         sumo.start(sumo_args(net_file, seed, log_path))
         return
     fd, vtype_file = tempfile.mkstemp(prefix="sumo_bridge-vtype-", suffix=".add.xml")
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(driver.vtype_xml())
-        sumo.start(sumo_args(net_file, seed, log_path, vtype_file))
+            fh.write(additional)
+        sumo.start(sumo_args(net_file, seed, log_path, ["--additional-files", vtype_file]))
     finally:
         os.unlink(vtype_file)
-
-
-def mission_dict(vid: str, trip: Trip, trace: Trace) -> dict:
-    """The returned record of one completed mission."""
-    return {"vehicle_id": vid, "route": " ".join(trip.edges), "depart_s": trace.depart_s,
-            "time_s": trace.time_s, "speed_mps": trace.speed_mps, "x_m": trace.x_m,
-            "y_m": trace.y_m, "altitude_m": trace.altitude_m, "slope_deg": trace.slope_deg,
-            "distance_m": trace.distance_m}
 
 
 def import_libsumo():
@@ -459,7 +412,8 @@ def generate(network: str, seed: int, missions: int, demand: float = 1.0,
              duration_s: float = 0.0, log_path: str | None = None,
              repo_root: str | None = None, origin=None, via=None,
              destination=None, car_following=None, sigma=None, tau=None,
-             accel=None, decel=None) -> dict:
+             accel=None, decel=None, routes=None, sumocfg=None, vehicle_ids=None,
+             vtype_file=None, vtype_id=None) -> dict:
     """Simulate `network` and return up to `missions` completed long trips at 1 Hz.
 
     `origin`, `via` and `destination` (optional) make every mission start,
@@ -471,17 +425,39 @@ def generate(network: str, seed: int, missions: int, demand: float = 1.0,
     vehicle; all None (default) keeps SUMO's default vehicle type. Raises
     ValueError for unknown networks, impossible requests, driver values out of
     range and places that are malformed or outside the network.
+
+    `vtype_file`: a file with one vType, the type of the mission vehicles (the
+    driver values override its attributes). `routes` (route files) or
+    `sumocfg` (a SUMO configuration, which names the network; `network` None)
+    replace the built-in demand, see scripts/sumo_own.py and `generate_own`.
     """
     root = Path(repo_root) if repo_root else default_repo_root()
+    driver = driver_of(car_following, sigma, tau, accel, decel)
+    user_vtype = read_vtype_file(vtype_file) if vtype_file is not None else None
+    if routes or sumocfg:
+        plan = place_plan(origin, via, destination)
+        if plan.given() or demand != 1.0:
+            raise ValueError("places and demand shape the built-in demand; with routes or "
+                             "sumocfg the route files are the whole demand: leave them out")
+        if vtype_id is not None and (user_vtype is not None or not driver.is_default()):
+            raise ValueError(f"vtype_id {vtype_id!r} picks the missions by their own type: give "
+                             f"its attributes in the route files, not a vtype_file or driver values")
+        own = own_demand(network, lambda n: resolve_network(n, root), routes, sumocfg,
+                         vehicle_ids, vtype_id)
+        return generate_own(own, seed, missions, duration_s, log_path, driver, user_vtype)
+    if vehicle_ids or vtype_id:
+        raise ValueError("vehicle_ids and vtype_id select vehicles of route files: give routes "
+                         "or sumocfg (for the built-in demand, give the type as vtype_file)")
+    check_builtin_vtype(user_vtype)
     name, net_file = resolve_network(network, root)
     validate_request(seed, missions, demand, duration_s)
-    driver = driver_of(car_following, sigma, tau, accel, decel)
     plan = place_plan(origin, via, destination)
     sumo = import_libsumo()
     if log_path is None:
         log_path = os.path.join(tempfile.gettempdir(), f"sumo_bridge-{os.getpid()}.log")
     rng = random.Random(seed)
-    start_sumo(sumo, net_file, seed, log_path, driver)
+    start_sumo(sumo, net_file, seed, log_path, additional_xml(driver, user_vtype))
+    mission_type = user_vtype.vtype_id if user_vtype else VTYPE_ID
     try:
         net = road_net(sumo)
         if not net.end_edges:
@@ -498,7 +474,8 @@ def generate(network: str, seed: int, missions: int, demand: float = 1.0,
         background = background_trips(sumo, net, rng, demand, limit)
         for trip in sorted(trips + background, key=lambda t: (t.depart_s, t.vehicle_id)):
             is_mission = trip.vehicle_id.startswith("m")
-            insert(sumo, trip, net.car_lane[trip.edges[-1]] if is_mission else None)
+            insert(sumo, trip, net.car_lane[trip.edges[-1]] if is_mission else None,
+                   mission_type if is_mission else VTYPE_ID)
         state = RunState({t.vehicle_id: t for t in trips})
         while state.pending() and sumo.simulation.getTime() < limit:
             step(sumo, state)
@@ -510,15 +487,57 @@ def generate(network: str, seed: int, missions: int, demand: float = 1.0,
     return {"network": name, "seed": seed, "dropped_teleported": len(state.teleported),
             "dropped_unfinished": len(trips) - len(state.finished) - len(state.teleported),
             "dropped_hard_braking": len(harsh),
-            "simulated_s": simulated, "metadata": extra_metadata(name, driver),
-            "missions": [mission_dict(v, state.trips[v], state.traces[v]) for v in done[:missions]]}
+            "simulated_s": simulated, "metadata": extra_metadata(name, driver, user_vtype),
+            "missions": [mission_record(v, state.trips[v].edges, state.traces[v])
+                         for v in done[:missions]]}
+
+
+def check_builtin_vtype(user_vtype: UserVType | None) -> None:
+    """The built-in demand routes passenger cars: a user vType must be one (or say no vClass)."""
+    vclass = user_vtype.element.get("vClass") if user_vtype else None
+    if vclass not in (None, "passenger"):
+        raise ValueError(f"vType file {user_vtype.source}: vClass {vclass!r}; the built-in demand "
+                         f"routes passenger cars: use vClass=\"passenger\" or bring route files")
+
+
+def generate_own(own: OwnDemand, seed: int, missions: int, duration_s: float,
+                 log_path: str | None, driver: Driver, user_vtype: UserVType | None) -> dict:
+    """Run a user's demand; return the selected vehicles that arrived (all when missions is 0).
+
+    Dropped: vehicles SUMO teleported, those still driving at the end of the
+    run, and those braking harder than MAX_ACCEL_MPS2. With a configuration,
+    SUMO starts from it; its begin and end times hold unless `duration_s` > 0.
+    """
+    validate_request(seed, 1, 1.0, duration_s)
+    check_missions(missions)
+    sumo = import_libsumo()
+    if log_path is None:
+        log_path = os.path.join(tempfile.gettempdir(), f"sumo_bridge-{os.getpid()}.log")
+    with tempfile.TemporaryDirectory(prefix="sumo_bridge-own-") as work:
+        extra = own_sumo_extra(own, Path(work), additional_xml(driver, user_vtype),
+                               user_vtype.vtype_id if user_vtype else None)
+        sumo.start(sumo_args(own.net_file, seed, log_path, extra))
+        try:
+            state = record_own(sumo, own.selection, own.limit_s(duration_s))
+            simulated = simulated_s(sumo, own)
+        finally:
+            sumo.close()
+    harsh = {v for v in state.finished if peak_acceleration(state.traces[v]) > MAX_ACCEL_MPS2}
+    done = sorted(state.finished - harsh)[:missions or None]
+    check_unique_ids(done)
+    return {"network": own.name, "seed": seed, "dropped_teleported": len(state.teleported),
+            "dropped_unfinished": len(state.traces) - len(state.finished) - len(state.teleported),
+            "dropped_hard_braking": len(harsh), "simulated_s": simulated,
+            "metadata": extra_metadata(own.name, driver, user_vtype, own.source),
+            "missions": [mission_record(v, state.routes[v], state.traces[v]) for v in done]}
 
 
 def main(argv: list[str] | None = None) -> int:
     """CLI: generate missions and write them as cycle CSV files."""
     ap = argparse.ArgumentParser(description="Generate driving missions with SUMO (libsumo).")
-    ap.add_argument("--network", required=True, help="network name (sumo-networks/<name>) or .net.xml(.gz) path")
-    ap.add_argument("--missions", type=int, required=True, help="completed missions wanted")
+    ap.add_argument("--network", help="network name (sumo-networks/<name>) or .net.xml(.gz) path")
+    ap.add_argument("--missions", type=int, default=None,
+                    help="completed missions wanted (with --routes/--sumocfg: at most; default all)")
     ap.add_argument("--seed", type=int, required=True)
     ap.add_argument("--demand", type=float, default=1.0, help="background traffic multiplier")
     ap.add_argument("--duration", type=float, default=0.0, help="simulated time limit in s (0 = automatic)")
@@ -537,12 +556,24 @@ def main(argv: list[str] | None = None) -> int:
                             ("tau", "desired time headway, s"), ("accel", "maximum acceleration, m/s2"),
                             ("decel", "comfortable deceleration, m/s2")):
         ap.add_argument(f"--{name}", type=float, default=None, help=help_text)
+    ap.add_argument("--routes", action="append", type=Path, help="route file (repeatable)")
+    ap.add_argument("--sumocfg", type=Path, help="SUMO configuration (network and routes)")
+    ap.add_argument("--vehicle-ids", help="comma-separated vehicle or flow ids to record")
+    ap.add_argument("--vtype", help="file with one vType (the missions' type), or a vType id "
+                                    "of the route files (record its vehicles)")
     args = ap.parse_args(argv)
+    own = bool(args.routes or args.sumocfg)
+    if args.missions is None and not own:
+        ap.error("--missions is required (unless --routes or --sumocfg)")
+    vtype_file, vtype_id = vtype_arg(args.vtype)
     try:
-        result = generate(args.network, args.seed, args.missions, args.demand, args.duration,
+        result = generate(args.network, args.seed, args.missions or 0, args.demand, args.duration,
                           log_path=args.log, origin=args.origin, via=args.via,
                           destination=args.destination, car_following=args.car_following,
-                          sigma=args.sigma, tau=args.tau, accel=args.accel, decel=args.decel)
+                          sigma=args.sigma, tau=args.tau, accel=args.accel, decel=args.decel,
+                          routes=args.routes, sumocfg=args.sumocfg,
+                          vehicle_ids=args.vehicle_ids.split(",") if args.vehicle_ids else None,
+                          vtype_file=vtype_file, vtype_id=vtype_id)
     except ValueError as exc:
         print(f"sumo_bridge: error: {exc}", file=sys.stderr)
         return 2
