@@ -6,6 +6,9 @@ use h2hev::trajectory::{Strategy, TrajectoryError};
 use h2hev::vehicle::{Arch, Convention};
 use std::path::PathBuf;
 
+mod sumo_inputs;
+pub use sumo_inputs::{NetworkBuildArgs, NetworkCommand, OwnSumoArgs, TypeMapArg};
+
 /// Optimal H2–NOx trade-off of hydrogen hybrid vehicles on driving missions.
 #[derive(Parser, Debug)]
 #[command(name = "h2hev", version, about, long_about = None)]
@@ -21,6 +24,9 @@ pub enum Command {
     /// Write or generate driving cycles.
     #[command(subcommand)]
     Cycles(CyclesCommand),
+    /// SUMO networks with elevation from OSM extracts and DEM tiles.
+    #[command(subcommand)]
+    Network(NetworkCommand),
     /// Print the features of missions (cycle files).
     Mission(MissionArgs),
     /// Vehicle parameter files.
@@ -100,11 +106,12 @@ pub enum CarFollowingArg {
 #[cfg_attr(not(feature = "sumo"), allow(dead_code))]
 pub struct GenerateArgs {
     /// Network name (sumo-networks/<name>) or path to a .net.xml(.gz) file.
-    #[arg(long)]
-    pub network: String,
-    /// Completed missions wanted.
-    #[arg(long)]
-    pub missions: usize,
+    #[arg(long, required_unless_present = "sumocfg")]
+    pub network: Option<String>,
+    /// Completed missions wanted (with --routes/--sumocfg: at most this many;
+    /// default every selected vehicle).
+    #[arg(long, required_unless_present_any = ["routes", "sumocfg"])]
+    pub missions: Option<usize>,
     /// Seed of the demand and of SUMO, in [0, 2^31).
     #[arg(long)]
     pub seed: u64,
@@ -155,6 +162,9 @@ pub struct GenerateArgs {
     /// Comfortable deceleration in m/s², in (0, 9] (SUMO default 4.5).
     #[arg(long)]
     pub decel: Option<f64>,
+    /// A user's route files or SUMO configuration, and vehicle type.
+    #[command(flatten)]
+    pub own: OwnSumoArgs,
 }
 
 /// Options shared by commands that evaluate vehicles.

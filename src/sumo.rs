@@ -36,10 +36,14 @@ use pyo3::types::{PyDict, PyList, PyTraceback};
 
 mod convert;
 mod driver;
+mod network;
+mod own;
 mod places;
 
 pub use crate::cycle::generated::{Generated, GeneratedMission};
 pub use driver::{CarFollowing, Driver, DriverError};
+pub use network::{BuiltNetwork, GradeStats, NetworkError, NetworkRequest, TypeMap};
+pub use own::{parse_vehicle_ids, OwnDemand, OwnError, OwnSource, VehicleType};
 pub use places::{parse_places, Place, PlaceError, MAX_RADIUS_M};
 
 /// Environment variable naming the repository root (holds `scripts/sumo_bridge.py`).
@@ -98,6 +102,14 @@ pub enum SumoError {
         /// The Python message.
         message: String,
     },
+    /// The network builder refused the request (`ValueError`: missing or
+    /// unreadable inputs, DEM files that do not cover the roads, outputs that
+    /// exist).
+    #[error("network build refused: {message}")]
+    BuildRefused {
+        /// The Python message.
+        message: String,
+    },
     /// Any other Python exception.
     #[error("{context}: Python {kind}: {message}{at}")]
     Python {
@@ -121,11 +133,13 @@ pub enum SumoError {
 /// Parameters of one simulation run (the arguments of the bridge's `generate`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Request {
-    /// Network name (`sumo-networks/<name>`) or path to a `.net.xml(.gz)` file.
+    /// Network name (`sumo-networks/<name>`) or path to a `.net.xml(.gz)` file
+    /// (not used with [`OwnSource::Config`], whose net-file is the network).
     pub network: String,
     /// Seed of the demand and of SUMO, in [0, 2³¹).
     pub seed: u64,
-    /// Completed missions wanted.
+    /// Completed missions wanted; with [`Request::own`] at most this many, and
+    /// 0 = every selected vehicle.
     pub missions: usize,
     /// Background traffic multiplier, in (0, 5].
     pub demand: f64,
@@ -141,6 +155,10 @@ pub struct Request {
     pub destination: Option<Place>,
     /// Car-following model and vType parameters of every vehicle.
     pub driver: Driver,
+    /// The vehicle type of the missions (`None`: SUMO's default type).
+    pub vtype: Option<VehicleType>,
+    /// A user's route files or SUMO configuration instead of the built-in demand.
+    pub own: Option<OwnDemand>,
 }
 
 impl Request {
@@ -157,6 +175,8 @@ impl Request {
             via: Vec::new(),
             destination: None,
             driver: Driver::default(),
+            vtype: None,
+            own: None,
         }
     }
 }
@@ -186,6 +206,18 @@ impl SumoEnv {
 
     /// Runs one simulation and returns its completed missions.
     pub fn generate(&self, request: &Request) -> Result<Generated, SumoError> {
+        self.with_python(|py| {
+            let bridge = load_bridge(py, &self.bridge_path())?;
+            run_bridge(py, &bridge, request, &self.repo_root)
+        })
+    }
+
+    /// Runs `f` in the embedded interpreter, prepared with the environment
+    /// (steps 2 and 3 of the module documentation).
+    fn with_python<T>(
+        &self,
+        f: impl FnOnce(Python<'_>) -> Result<T, SumoError>,
+    ) -> Result<T, SumoError> {
         if !self.venv.join("pyvenv.cfg").is_file() {
             return Err(SumoError::NoVenv {
                 path: self.venv.clone(),
@@ -195,8 +227,7 @@ impl SumoEnv {
         Python::attach(|py| {
             let site_packages = self.site_packages(py)?;
             prepare_interpreter(py, &self.venv, &site_packages)?;
-            let bridge = load_bridge(py, &self.bridge_path())?;
-            run_bridge(py, &bridge, request, &self.repo_root)
+            f(py)
         })
     }
 
@@ -419,12 +450,21 @@ fn includes_system_site_packages(venv: &Path) -> bool {
 
 /// Loads the bridge script from its path as module `sumo_bridge`.
 fn load_bridge<'py>(py: Python<'py>, script: &Path) -> Result<Bound<'py, PyModule>, SumoError> {
+    load_script(py, script, "sumo_bridge")
+}
+
+/// Loads a Python script from its path as module `name`.
+fn load_script<'py>(
+    py: Python<'py>,
+    script: &Path,
+    name: &str,
+) -> Result<Bound<'py, PyModule>, SumoError> {
     let context = format!("loading {}", script.display());
     let wrap = |e: PyErr| py_error(py, &context, e);
     let util = py.import("importlib.util").map_err(wrap)?;
     let file = script.to_string_lossy().into_owned();
     let spec = util
-        .call_method1("spec_from_file_location", ("sumo_bridge", file.as_str()))
+        .call_method1("spec_from_file_location", (name, file.as_str()))
         .map_err(wrap)?;
     let module = util
         .call_method1("module_from_spec", (&spec,))
@@ -433,7 +473,7 @@ fn load_bridge<'py>(py: Python<'py>, script: &Path) -> Result<Bound<'py, PyModul
         .import("sys")
         .and_then(|s| s.getattr("modules"))
         .map_err(wrap)?;
-    modules.set_item("sumo_bridge", &module).map_err(wrap)?;
+    modules.set_item(name, &module).map_err(wrap)?;
     spec.getattr("loader")
         .and_then(|l| l.call_method1("exec_module", (&module,)))
         .map_err(wrap)?;
@@ -465,7 +505,7 @@ fn run_bridge(
         .and_then(|kwargs| {
             bridge.getattr("generate")?.call(
                 (
-                    r.network.as_str(),
+                    r.network_arg(),
                     r.seed,
                     r.missions,
                     r.demand,
@@ -481,7 +521,8 @@ fn run_bridge(
 }
 
 /// Keyword arguments: `origin`, `via`, `destination` as `(lon, lat, radius_m)`
-/// tuples; `car_following`, `sigma`, `tau`, `accel`, `decel` (`None` = default).
+/// tuples; `car_following`, `sigma`, `tau`, `accel`, `decel` (`None` = default);
+/// the own demand and the vType ([`own`]).
 fn kwargs<'py>(py: Python<'py>, r: &Request) -> PyResult<Bound<'py, PyDict>> {
     let tuple = |p: &Place| (p.lon, p.lat, p.radius_m);
     let kwargs = PyDict::new(py);
@@ -498,6 +539,7 @@ fn kwargs<'py>(py: Python<'py>, r: &Request) -> PyResult<Bound<'py, PyDict>> {
     ] {
         kwargs.set_item(key, value)?;
     }
+    own::own_kwargs(&kwargs, r)?;
     Ok(kwargs)
 }
 

@@ -47,7 +47,7 @@ fn generate(_args: GenerateArgs) -> Result<ExitCode> {
 #[cfg(feature = "sumo")]
 fn generate(a: GenerateArgs) -> Result<ExitCode> {
     use crate::cli::CarFollowingArg;
-    use h2hev::sumo::{parse_places, CarFollowing, Driver, Place, Request, SumoEnv};
+    use h2hev::sumo::{parse_places, CarFollowing, Driver, Place, Request, SumoEnv, VehicleType};
     use std::time::Instant;
 
     let started = Instant::now();
@@ -70,9 +70,11 @@ fn generate(a: GenerateArgs) -> Result<ExitCode> {
             None => Vec::new(),
         },
         destination: place("to", a.to.as_ref())?,
-        network: a.network,
+        own: own_demand(&a.own)?,
+        vtype: a.own.vtype.as_deref().map(VehicleType::from_arg),
+        network: a.network.unwrap_or_default(),
         seed: a.seed,
-        missions: a.missions,
+        missions: a.missions.unwrap_or(0),
         demand: a.demand,
         duration_s: a.duration,
         log_path: a.log,
@@ -88,6 +90,7 @@ fn generate(a: GenerateArgs) -> Result<ExitCode> {
         }
         .validated()?,
     };
+    request.check_own()?;
     let env = SumoEnv::locate()?;
     let generated = env.generate(&request)?;
     out_plan.apply()?;
@@ -110,7 +113,7 @@ fn generate(a: GenerateArgs) -> Result<ExitCode> {
         wall_s,
         written as f64 / (wall_s / 60.0).max(1e-9),
     );
-    if written < request.missions {
+    if request.missions > 0 && written < request.missions {
         eprintln!(
             "warning: only {written} of the {} requested missions completed; \
              lower --demand or raise --duration",
@@ -118,4 +121,23 @@ fn generate(a: GenerateArgs) -> Result<ExitCode> {
         );
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The own demand of `--routes` / `--sumocfg` with `--vehicle-ids`.
+#[cfg(feature = "sumo")]
+fn own_demand(o: &crate::cli::OwnSumoArgs) -> Result<Option<h2hev::sumo::OwnDemand>> {
+    use h2hev::sumo::{parse_vehicle_ids, OwnDemand, OwnSource};
+    let source = match (&o.sumocfg, o.routes.is_empty()) {
+        (Some(cfg), _) => OwnSource::Config(cfg.clone()),
+        (None, false) => OwnSource::Routes(o.routes.clone()),
+        (None, true) => return Ok(None),
+    };
+    let vehicle_ids = match &o.vehicle_ids {
+        Some(text) => parse_vehicle_ids(text)?,
+        None => Vec::new(),
+    };
+    Ok(Some(OwnDemand {
+        source,
+        vehicle_ids,
+    }))
 }

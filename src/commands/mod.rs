@@ -6,6 +6,7 @@ mod calibrate;
 mod cycles;
 mod front;
 mod mission;
+mod network;
 mod paper;
 mod plot;
 mod simulate;
@@ -27,6 +28,7 @@ use std::process::ExitCode;
 pub fn run(cli: Cli) -> Result<ExitCode> {
     match cli.command {
         Command::Cycles(c) => cycles::run(c),
+        Command::Network(c) => network::run(c),
         Command::Mission(a) => mission::run(a),
         Command::Vehicle(c) => vehicle::run(c),
         Command::Simulate(a) => simulate::run(a),
