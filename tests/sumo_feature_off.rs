@@ -1,5 +1,5 @@
-//! Without the `sumo` feature, `h2hev cycles generate` exists and says how to
-//! get a binary that can run it.
+//! Without the `sumo` feature, `h2hev cycles generate` and `h2hev network build`
+//! exist and say how to get a binary that can run them.
 
 #![cfg(not(feature = "sumo"))]
 
@@ -19,6 +19,16 @@ fn generate_without_the_feature_explains_the_rebuild() {
             "2",
         ])
         .args(["--seed", "1", "--out", "unused"])
+        .assert()
+        .failure()
+        .stderr(contains("built without the `sumo` feature").and(contains("--features sumo")));
+}
+
+#[test]
+fn network_build_without_the_feature_explains_the_rebuild() {
+    Command::new(env!("CARGO_BIN_EXE_h2hev"))
+        .args(["network", "build", "--osm", "town.osm", "--dem", "N43E007.hgt"])
+        .args(["--out", "unused"])
         .assert()
         .failure()
         .stderr(contains("built without the `sumo` feature").and(contains("--features sumo")));
