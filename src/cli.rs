@@ -7,7 +7,9 @@ use h2hev::vehicle::{Arch, Convention};
 use std::path::PathBuf;
 
 mod sumo_inputs;
-pub use sumo_inputs::{NetworkBuildArgs, NetworkCommand, OwnSumoArgs, TypeMapArg};
+#[cfg(feature = "sumo")]
+pub use sumo_inputs::TypeMapArg;
+pub use sumo_inputs::{NetworkBuildArgs, NetworkCommand, OwnSumoArgs};
 
 /// Optimal H2–NOx trade-off of hydrogen hybrid vehicles on driving missions.
 #[derive(Parser, Debug)]
@@ -65,7 +67,7 @@ pub enum CyclesCommand {
     },
     /// Generate missions by simulating a SUMO network (needs the `sumo` feature
     /// and the Python environment of scripts/setup.sh).
-    Generate(GenerateArgs),
+    Generate(Box<GenerateArgs>),
     /// Realism statistics of cycle sets (RPA, v·a+ 95th percentile per RDE
     /// speed class, stops, idling, hard braking, SAFD) and the SAFD distance
     /// of each set to a reference set.

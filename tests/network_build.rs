@@ -79,8 +79,15 @@ fn an_srtm_tile_gives_a_repaired_network_that_generates_missions() {
     let before = grade_row(&dir, "before");
     let after = grade_row(&dir, "after");
     assert_eq!(before.len(), 5, "{before:?}");
-    assert!((before[0] - after[0]).abs() < 0.05, "lane km {before:?} {after:?}");
-    assert!(before[3] > 30.0, "the DEM grades need repair: p99 {}", before[3]);
+    assert!(
+        (before[0] - after[0]).abs() < 0.05,
+        "lane km {before:?} {after:?}"
+    );
+    assert!(
+        before[3] > 30.0,
+        "the DEM grades need repair: p99 {}",
+        before[3]
+    );
     assert!(after[3] <= 15.0, "repaired p99 {} %", after[3]);
     let provenance = std::fs::read_to_string(dir.join("PROVENANCE.md")).unwrap();
     for (file, role) in [
@@ -88,7 +95,10 @@ fn an_srtm_tile_gives_a_repaired_network_that_generates_missions() {
         (ANDORRA_HGT, "SRTM3 tile N42E001"),
     ] {
         let sha = sha256_hex(&repo().join(file));
-        assert!(provenance.contains(&sha) && provenance.contains(role), "{file}: {provenance}");
+        assert!(
+            provenance.contains(&sha) && provenance.contains(role),
+            "{file}: {provenance}"
+        );
     }
     assert!(provenance.contains(&format!("alv.net.xml.gz, sha256 {}", sha256_hex(&net))));
     let missions = out_dir("alv-missions");
@@ -101,9 +111,14 @@ fn an_srtm_tile_gives_a_repaired_network_that_generates_missions() {
         .success();
     let cycle = Cycle::read_csv(&missions.join("alv-s1-m00000.csv")).unwrap();
     let alt = cycle.altitude_m.unwrap();
-    let (lo, hi) = alt.iter().fold((f64::MAX, f64::MIN), |(a, b), &z| (a.min(z), b.max(z)));
+    let (lo, hi) = alt
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), &z| (a.min(z), b.max(z)));
     // Andorra la Vella's roads lie at about 1 000-1 350 m (SRTM3).
-    assert!(lo > 950.0 && hi < 1400.0 && hi - lo > 20.0, "altitude {lo} to {hi} m");
+    assert!(
+        lo > 950.0 && hi < 1400.0 && hi - lo > 20.0,
+        "altitude {lo} to {hi} m"
+    );
 }
 
 #[test]
@@ -121,7 +136,10 @@ fn a_geotiff_build_is_byte_reproducible() {
     }
     for file in ["casino.net.xml.gz", "grades.md", "PROVENANCE.md"] {
         let a = std::fs::read(first.join(file)).unwrap();
-        assert!(a == std::fs::read(second.join(file)).unwrap(), "{file} differs");
+        assert!(
+            a == std::fs::read(second.join(file)).unwrap(),
+            "{file} differs"
+        );
     }
     let after = grade_row(&first, "after");
     assert!(after[3] <= 15.0, "repaired p99 {} %", after[3]);
@@ -132,12 +150,10 @@ fn a_geotiff_build_is_byte_reproducible() {
 #[test]
 fn a_tile_that_does_not_cover_the_extract_is_named() {
     let dir = out_dir("wrong-tile");
-    build(MONACO_OSM, &[ANDORRA_HGT], &dir, &[])
-        .code(2)
-        .stderr(
-            contains("do not cover the roads of OSM file tests/fixtures/osm/monaco_casino.osm")
-                .and(contains("needs N43E007.hgt")),
-        );
+    build(MONACO_OSM, &[ANDORRA_HGT], &dir, &[]).code(2).stderr(
+        contains("do not cover the roads of OSM file tests/fixtures/osm/monaco_casino.osm")
+            .and(contains("needs N43E007.hgt")),
+    );
     assert!(!dir.exists(), "nothing is written");
 }
 
@@ -160,7 +176,11 @@ fn unsupported_dem_unreadable_osm_existing_outputs_and_bad_settings_are_refused(
     std::fs::write(&truncated, &text[..text.find("<way").unwrap() + 30]).unwrap();
     build(truncated.to_str().unwrap(), &[MONACO_TIF], &dir, &[])
         .code(2)
-        .stderr(contains("truncated.osm").and(contains("not well-formed XML")).and(contains("line 707, column 1")));
+        .stderr(
+            contains("truncated.osm")
+                .and(contains("not well-formed XML"))
+                .and(contains("line 707, column 1")),
+        );
     build(MONACO_OSM, &[MONACO_TIF], &dir, &["--max-grade-pct", "60"])
         .code(2)
         .stderr(contains("--max-grade-pct 60: must be in (0, 50] %"));

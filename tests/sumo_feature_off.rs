@@ -27,7 +27,14 @@ fn generate_without_the_feature_explains_the_rebuild() {
 #[test]
 fn network_build_without_the_feature_explains_the_rebuild() {
     Command::new(env!("CARGO_BIN_EXE_h2hev"))
-        .args(["network", "build", "--osm", "town.osm", "--dem", "N43E007.hgt"])
+        .args([
+            "network",
+            "build",
+            "--osm",
+            "town.osm",
+            "--dem",
+            "N43E007.hgt",
+        ])
         .args(["--out", "unused"])
         .assert()
         .failure()

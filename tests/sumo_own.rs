@@ -151,7 +151,14 @@ fn vehicle_ids_a_vtype_id_and_missions_pick_the_missions() {
     assert_eq!(vehicles(&dir), ["car0", "f.0", "f.1", "f.2"]);
     let dir = generated(
         "vtype-id",
-        &["--network", "monaco", "--routes", ROUTES, "--vtype", "myCar"],
+        &[
+            "--network",
+            "monaco",
+            "--routes",
+            ROUTES,
+            "--vtype",
+            "myCar",
+        ],
     );
     assert_eq!(vehicles(&dir), ["car0"]);
     let dir = generated(
@@ -164,7 +171,10 @@ fn vehicle_ids_a_vtype_id_and_missions_pick_the_missions() {
 #[test]
 fn a_sumocfg_run_is_the_route_file_run() {
     let cfg = generated("sumocfg", &["--sumocfg", SUMOCFG]);
-    let routes = generated("sumocfg-routes", &["--network", "monaco", "--routes", ROUTES]);
+    let routes = generated(
+        "sumocfg-routes",
+        &["--network", "monaco", "--routes", ROUTES],
+    );
     assert_eq!(contents(&cfg), contents(&routes));
     assert_eq!(
         comment(&cfg.join("monaco-s1-trip1.csv"), "demand").as_deref(),
@@ -179,12 +189,22 @@ fn rust_and_python_command_lines_write_the_same_sumocfg_set() {
     let python = repo().join(".venv/bin/python");
     let run = std::process::Command::new(&python)
         .current_dir(repo())
-        .args(["scripts/sumo_bridge.py", "--seed", "1", "--sumocfg", SUMOCFG])
+        .args([
+            "scripts/sumo_bridge.py",
+            "--seed",
+            "1",
+            "--sumocfg",
+            SUMOCFG,
+        ])
         .arg("--out")
         .arg(&python_out)
         .output()
         .unwrap_or_else(|e| panic!("cannot run {}: {e}", python.display()));
-    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
     assert_eq!(contents(&rust), contents(&python_out));
 }
 
@@ -274,21 +294,35 @@ fn route_files_naming_unknown_edges_or_unparsable_are_refused_with_file_and_line
         "unknown-edge",
         &unknown,
         &[],
-        &["unknown-edge.rou.xml line 8", "'9999#9'", "not in the network monaco.net.xml.gz"],
+        &[
+            "unknown-edge.rou.xml line 8",
+            "'9999#9'",
+            "not in the network monaco.net.xml.gz",
+        ],
     );
-    let truncated = route_variant("truncated", |t| t[..t.find("<vehicle id=\"car2\"").unwrap() + 20].to_string());
+    let truncated = route_variant("truncated", |t| {
+        t[..t.find("<vehicle id=\"car2\"").unwrap() + 20].to_string()
+    });
     refused(
         "truncated",
         &truncated,
         &[],
-        &["route file", "truncated.rou.xml line 12", "not well-formed XML"],
+        &[
+            "route file",
+            "truncated.rou.xml line 12",
+            "not well-formed XML",
+        ],
     );
     let unsorted = route_variant("unsorted", |t| t.replace(r#"depart="10""#, r#"depart="1""#));
     refused(
         "unsorted",
         &unsorted,
         &[],
-        &["<vehicle id='car2'> departs at 1 s", "before <trip id='trip1'>", "sort the file"],
+        &[
+            "<vehicle id='car2'> departs at 1 s",
+            "before <trip id='trip1'>",
+            "sort the file",
+        ],
     );
     refused(
         "missing",
@@ -305,7 +339,10 @@ fn selections_and_vtypes_that_do_not_exist_are_named() {
         "unknown-id",
         &routes,
         &["--vehicle-ids", "car0,carX"],
-        &["vehicle id(s) carX not in the route files", "car0, car2, f, trip1"],
+        &[
+            "vehicle id(s) carX not in the route files",
+            "car0, car2, f, trip1",
+        ],
     );
     refused(
         "unknown-vtype",
@@ -325,12 +362,18 @@ fn selections_and_vtypes_that_do_not_exist_are_named() {
         "two-vtypes",
         &routes,
         &["--vtype", two.to_str().unwrap()],
-        &["two.add.xml has 2 <vType> elements ('a', 'b')", "exactly one"],
+        &[
+            "two.add.xml has 2 <vType> elements ('a', 'b')",
+            "exactly one",
+        ],
     );
     let out = out_dir("vtype-id-built-in");
-    generate(&["--network", "monaco", "--missions", "2", "--vtype", "myCar"], &out)
-        .code(2)
-        .stderr(contains("--vtype myCar").and(contains("no --routes or --sumocfg")));
+    generate(
+        &["--network", "monaco", "--missions", "2", "--vtype", "myCar"],
+        &out,
+    )
+    .code(2)
+    .stderr(contains("--vtype myCar").and(contains("no --routes or --sumocfg")));
 }
 
 #[test]
@@ -349,7 +392,14 @@ fn options_that_conflict_with_an_own_demand_are_refused_by_name() {
             "cannot be used with '--from",
         ),
         (
-            vec!["--network", "monaco", "--missions", "2", "--vehicle-ids", "a"],
+            vec![
+                "--network",
+                "monaco",
+                "--missions",
+                "2",
+                "--vehicle-ids",
+                "a",
+            ],
             "<--routes <FILE.rou.xml>|--sumocfg <FILE.sumocfg>>",
         ),
         (

@@ -14,7 +14,7 @@ pub fn run(c: CyclesCommand) -> Result<ExitCode> {
             }
             Ok(ExitCode::SUCCESS)
         }
-        CyclesCommand::Generate(a) => generate(a),
+        CyclesCommand::Generate(a) => generate(*a),
         CyclesCommand::Compare(a) => compare(a),
     }
 }

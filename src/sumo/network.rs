@@ -189,7 +189,10 @@ where
         .map_err(|_| bad(format!("`{key}` has the wrong type")))
 }
 
-fn stats(grades: &HashMap<String, HashMap<String, f64>>, when: &str) -> Result<GradeStats, SumoError> {
+fn stats(
+    grades: &HashMap<String, HashMap<String, f64>>,
+    when: &str,
+) -> Result<GradeStats, SumoError> {
     let s = grades
         .get(when)
         .ok_or_else(|| bad(format!("no `grades.{when}`")))?;
