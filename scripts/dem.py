@@ -24,7 +24,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from srtm import SAMPLES, STEP_DEG, hgt_member, tile_corner, tile_name, void_filled_geotiff  # noqa: E402
+from srtm import (  # noqa: E402
+    SAMPLES, STEP_DEG, hgt_member, tile_corner, tile_name, void_filled_geotiff)
 
 HGT_SUFFIXES = (".hgt", ".hgt.zip")
 TIFF_SUFFIXES = (".tif", ".tiff")

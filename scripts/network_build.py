@@ -9,7 +9,8 @@ Module use (what the Rust side calls through pyo3):
 CLI:
 
     .venv/bin/python scripts/network_build.py --osm FILE.osm[.gz] --dem TILE [TILE ...] --out DIR
-        [--name NAME] [--smooth-sigma-m 40] [--max-grade-pct 14] [--type-map default|urban] [--force]
+        [--name NAME] [--smooth-sigma-m 40] [--max-grade-pct 14] [--type-map default|urban]
+        [--force]
 
 writes DIR/<name>.net.xml.gz, DIR/grades.md (the car-lane grade distribution
 before and after the repair) and DIR/PROVENANCE.md (inputs with their SHA-256,
@@ -177,7 +178,8 @@ def provenance_text(name: str, osm: Path, dems, settings: dict, extent, net: Pat
         f"SUMO {version})",
         "- heights: DEM sampled by netconvert"
         f"{' (SRTM tiles void-filled first)' if any(d.kind == 'hgt' for d in dems) else ''}, "
-        "tunnels and bridges interpolated between their portals, Gaussian smoothing along the roads "
+        "tunnels and bridges interpolated between their portals, Gaussian smoothing along the "
+        "roads "
         f"(sigma {settings['smooth_sigma_m']:g} m), grade limit {settings['max_grade_pct']:g} %",
         f"- output: {net.name}, sha256 {sha256(net)}", "",
         "Map data (c) OpenStreetMap contributors (check the extract's licence, ODbL 1.0 "

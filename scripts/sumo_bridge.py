@@ -440,8 +440,9 @@ def generate(network: str, seed: int, missions: int, demand: float = 1.0,
             raise ValueError("places and demand shape the built-in demand; with routes or "
                              "sumocfg the route files are the whole demand: leave them out")
         if vtype_id is not None and (user_vtype is not None or not driver.is_default()):
-            raise ValueError(f"vtype_id {vtype_id!r} picks the missions by their own type: give "
-                             f"its attributes in the route files, not a vtype_file or driver values")
+            raise ValueError(f"vtype_id {vtype_id!r} picks the missions by their own type: "
+                             f"give its attributes in the route files, not a vtype_file or "
+                             f"driver values")
         own = own_demand(network, lambda n: resolve_network(n, root), routes, sumocfg,
                          vehicle_ids, vtype_id)
         return generate_own(own, seed, missions, duration_s, log_path, driver, user_vtype)
@@ -508,7 +509,7 @@ def generate_own(own: OwnDemand, seed: int, missions: int, duration_s: float,
     run, and those braking harder than MAX_ACCEL_MPS2. With a configuration,
     SUMO starts from it; its begin and end times hold unless `duration_s` > 0.
     """
-    validate_request(seed, 1, 1.0, duration_s)
+    validate_request(seed, 1, 1.0, duration_s)  # the seed and the duration
     check_missions(missions)
     sumo = import_libsumo()
     if log_path is None:

@@ -127,7 +127,8 @@ def read_vtype_file(path) -> UserVType:
     found = list(root.iter("vType"))
     if len(found) != 1:
         ids = ", ".join(repr(v.get("id")) for v in found)
-        raise ValueError(f"vType file {path} has {len(found)} <vType> elements{f' ({ids})' if ids else ''}; "
+        listed = f" ({ids})" if ids else ""
+        raise ValueError(f"vType file {path} has {len(found)} <vType> elements{listed}; "
                          f"--vtype FILE takes a file with exactly one")
     ident = found[0].get("id")
     if not ident:
