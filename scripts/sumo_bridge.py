@@ -25,7 +25,6 @@ from __future__ import annotations
 import argparse
 import math
 import os
-import random
 import re
 import sys
 import tempfile
@@ -38,30 +37,18 @@ from sumo_driver import CAR_FOLLOWING_MODELS, Driver, driver_of  # noqa: E402
 from sumo_output import (  # noqa: E402,F401  (re-exported: the bridge's file helpers)
     CSV_HEADER, INDEX_HEADER, SUMO_VERSION, count_stops, cycle_text, elevation_gain, index_row,
     mission_id, write_cycle, write_outputs)
-from sumo_places import PlacePlan, PlaceRouter, place_index, place_plan  # noqa: E402
+from sumo_places import PlacePlan, place_plan  # noqa: E402
+from sumo_demand import (  # noqa: E402,F401  (re-exported: the demand model)
+    AUTO_TAIL_S, BACKGROUND_TRIP_S, BACKGROUND_VEH_PER_H_PER_LANE_KM, FIRST_BLOCK_MISSIONS,
+    MISSION_HEADWAY_S, MISSION_TARGET_S, WARM_UP_S, RoadNet, Trip, background_trips,
+    block_missions, block_trips, find_route, road_net, stream)
 
-# Missions: target travel time drawn uniformly from this range (s) ...
-MISSION_TARGET_S = (600.0, 2400.0)
-# ... estimated as free-flow time / this factor (signals, turns, traffic; measured).
-FREE_FLOW_SPEED_SHARE = 0.7
-# One mission vehicle is released every MISSION_HEADWAY_S seconds.
-MISSION_HEADWAY_S = 10.0
-# Extra mission vehicles simulated so that drops still leave `missions` complete.
-MISSION_SPARE_FRACTION = 0.15
-# Background traffic at demand = 1: vehicles inserted per hour per km of car lane.
-BACKGROUND_VEH_PER_H_PER_LANE_KM = 20.0
-# Background trips: accepted free-flow travel time range (s).
-BACKGROUND_TRIP_S = (90.0, 600.0)
+# Progress is reported every this many simulated seconds (when a callback is given).
+PROGRESS_EVERY_S = 60
 # Highest accepted demand multiplier: Monaco is gridlocked well below it (see README).
 MAX_DEMAND = 5.0
-# Automatic duration: last mission release + this many seconds, capped at MAX_DURATION_S.
-AUTO_TAIL_S = 3.0 * MISSION_TARGET_S[1]
-# Missions through given places: the tail is at least this many times the longest
-# mission's free-flow travel time.
-AUTO_TAIL_FREE_FLOW_FACTOR = 3.0
+# Longest simulated time of one run (s).
 MAX_DURATION_S = 6.0 * 3600.0
-# Edges shorter than this are not used as origin or destination (m).
-MIN_END_EDGE_M = 30.0
 # Highest |acceleration| of a kept mission, m/s²: the cycle reader's limit
 # (MAX_ACCEL_MPS2 in src/cycle/validate.rs). SUMO's emergency braking (to
 # avoid a collision) exceeds it; such missions are dropped.
@@ -118,187 +105,10 @@ def validate_request(seed: int, missions: int, demand: float, duration_s: float)
             or duration_s < 0 or duration_s > MAX_DURATION_S:
         raise ValueError(f"duration_s must be 0 (automatic) or in (0, {MAX_DURATION_S:.0f}] s, "
                          f"got {duration_s!r}")
-
-
-# --------------------------------------------------------------------------- network queries
-
-@dataclass
-class RoadNet:
-    """Car-usable edges of the running simulation."""
-    end_edges: list[str]          # origins/destinations: car edges >= MIN_END_EDGE_M, mutually reachable
-    lengths: dict[str, float]     # edge id -> length (m) of its first car lane
-    lane_km: float                # total length of car lanes (km)
-    car_lane: dict[str, int]      # edge id -> index of its rightmost car lane
-    core_edges: list[str]         # car edges of the largest strongly connected part (sorted)
-
-
-def lane_allows_car(sumo, lane_id: str) -> bool:
-    """True when a lane admits vclass passenger."""
-    allowed = sumo.lane.getAllowed(lane_id)
-    if allowed:
-        return "passenger" in allowed
-    return "passenger" not in sumo.lane.getDisallowed(lane_id)
-
-
-def car_graph(sumo):
-    """Car edges: edge -> (length, index) of its first car lane, edge -> successors, lane km."""
-    lengths, succ, lane_m = {}, {}, 0.0
-    for edge in sorted(sumo.edge.getIDList()):
-        if edge.startswith(":"):
-            continue
-        for k in range(sumo.edge.getLaneNumber(edge)):
-            lane = f"{edge}_{k}"
-            if not lane_allows_car(sumo, lane):
-                continue
-            length = sumo.lane.getLength(lane)
-            lane_m += length
-            lengths.setdefault(edge, (length, k))
-            for link in sumo.lane.getLinks(lane):
-                if lane_allows_car(sumo, link[0]):
-                    succ.setdefault(edge, set()).add(link[0].rsplit("_", 1)[0])
-    return lengths, {e: sorted(s) for e, s in succ.items()}, lane_m / 1000.0
-
-
-def reachable(start: str, succ: dict[str, list[str]]) -> set:
-    """Edges reachable from `start` along `succ`."""
-    seen, todo = {start}, [start]
-    while todo:
-        for nxt in succ.get(todo.pop(), ()):
-            if nxt not in seen:
-                seen.add(nxt)
-                todo.append(nxt)
-    return seen
-
-
-def largest_strong_component(edges: list[str], succ: dict[str, list[str]]) -> set:
-    """The largest set of edges that can all reach each other (forward-backward search)."""
-    pred: dict[str, list[str]] = {}
-    for e, nxts in succ.items():
-        for n in nxts:
-            pred.setdefault(n, []).append(e)
-    best, left = set(), set(edges)
-    for e in edges:  # sorted order, so the result is deterministic
-        if e not in left:
-            continue
-        comp = reachable(e, succ) & reachable(e, pred)
-        left -= comp
-        if len(comp) > len(best):
-            best = comp
-        if len(best) >= len(left):
-            break
-    return best
-
-
-def road_net(sumo) -> RoadNet:
-    """Collect the car edges of the loaded network; ends lie in its largest strong component."""
-    first_lane, succ, lane_km = car_graph(sumo)
-    core = largest_strong_component(list(first_lane), succ)
-    ends = [e for e, (length, _) in first_lane.items() if length >= MIN_END_EDGE_M and e in core]
-    return RoadNet(ends, {e: v[0] for e, v in first_lane.items()}, lane_km,
-                   {e: v[1] for e, v in first_lane.items()}, sorted(core))
-
-
-def reverse_of(edge: str) -> str:
-    """Id of the opposite-direction edge in OSM-derived nets ('-123#0' <-> '123#0')."""
-    return edge[1:] if edge.startswith("-") else f"-{edge}"
-
-
-def find_route(sumo, src: str, dst: str) -> tuple[list[str], float]:
-    """Shortest route src -> dst for a passenger car; ([], inf) when none exists."""
-    stage = sumo.simulation.findRoute(src, dst, vType="DEFAULT_VEHTYPE")
-    edges = list(stage.edges)
-    if not edges or not math.isfinite(stage.travelTime) or stage.travelTime < 0:
-        return [], math.inf
-    return edges, float(stage.travelTime)
-
-
-# --------------------------------------------------------------------------- demand
-
-@dataclass
-class Trip:
-    """One vehicle to insert: id, route, release time and end positions."""
-    vehicle_id: str
-    edges: list[str]
-    depart_s: float
-    depart_pos: float
-    arrival_pos: float
-
-
-def mission_route(sumo, net: RoadNet, rng: random.Random, target_s: float) -> list[str]:
-    """Chain shortest routes through random via edges until the estimated time reaches target_s.
-
-    The estimate is the free-flow travel time / FREE_FLOW_SPEED_SHARE.
-
-    A leg whose first step is a U-turn onto the reverse of the current edge is
-    rejected (up to 20 tries per leg; then the U-turn is accepted). Legs are
-    added until the last edge occurs only once, so the final stop is unambiguous.
-    """
-    route = [rng.choice(net.end_edges)]
-    total = 0.0
-    while total < target_s * FREE_FLOW_SPEED_SHARE or route[-1] in route[:-1]:  # the final stop edge must be unique
-        leg, leg_s = [], math.inf
-        for attempt in range(20):
-            via = rng.choice(net.end_edges)
-            if via == route[-1]:
-                continue
-            leg, leg_s = find_route(sumo, route[-1], via)
-            uturn = len(leg) > 1 and leg[1] == reverse_of(route[-1])
-            if leg and (not uturn or attempt == 19):
-                break
-            leg = []
-        if not leg:
-            break
-        route.extend(leg[1:])
-        total += leg_s
-    return route
-
-
-def mission_trip(i: int, edges: list[str], net: RoadNet, rng: random.Random) -> Trip:
-    """Mission i on `edges`: released at i * MISSION_HEADWAY_S, random end positions."""
-    first, last = net.lengths[edges[0]], net.lengths[edges[-1]]
-    return Trip(f"m{i:05d}", edges, i * MISSION_HEADWAY_S,
-                rng.uniform(0.1, 0.4) * first, rng.uniform(0.5, 0.9) * last)
-
-
-def mission_trips(sumo, net: RoadNet, rng: random.Random, count: int) -> list[Trip]:
-    """The long mission trips (random chains), released every MISSION_HEADWAY_S seconds."""
-    trips = []
-    for i in range(count):
-        target = rng.uniform(*MISSION_TARGET_S)
-        trips.append(mission_trip(i, mission_route(sumo, net, rng, target), net, rng))
-    return trips
-
-
-def place_trips(sumo, net: RoadNet, rng: random.Random, count: int,
-                plan: PlacePlan) -> tuple[list[Trip], float]:
-    """Mission trips through the plan's places; also the longest free-flow time (s)."""
-    index = place_index(sumo, {e: net.car_lane[e] for e in net.core_edges})
-    router = PlaceRouter(sumo, index, plan, net.end_edges, net.core_edges,
-                         lambda a, b: find_route(sumo, a, b))
-    trips, longest = [], 0.0
-    for i in range(count):
-        edges, free_flow_s = router.route(rng)
-        trips.append(mission_trip(i, edges, net, rng))
-        longest = max(longest, free_flow_s)
-    return trips, longest
-
-
-def background_trips(sumo, net: RoadNet, rng: random.Random, demand: float,
-                     until_s: float) -> list[Trip]:
-    """Short random trips: a Poisson stream of demand * rate * lane-km vehicles per hour."""
-    rate_per_s = demand * BACKGROUND_VEH_PER_H_PER_LANE_KM * net.lane_km / 3600.0
-    trips, t = [], rng.expovariate(rate_per_s)
-    while t < until_s:
-        for _ in range(10):
-            src, dst = rng.choice(net.end_edges), rng.choice(net.end_edges)
-            edges, tt = find_route(sumo, src, dst) if src != dst else ([], math.inf)
-            if edges and BACKGROUND_TRIP_S[0] <= tt <= BACKGROUND_TRIP_S[1]:
-                trips.append(Trip(f"b{len(trips):06d}", edges, math.floor(t),
-                                  rng.uniform(0.0, 0.5) * net.lengths[src],
-                                  rng.uniform(0.5, 1.0) * net.lengths[dst]))
-                break
-        t += rng.expovariate(rate_per_s)
-    return trips
+    if 0 < duration_s <= WARM_UP_S:
+        raise ValueError(f"duration_s {duration_s:g} s leaves no time for missions: each run "
+                         f"starts with {WARM_UP_S:.0f} s of background traffic alone; use 0 "
+                         f"(automatic) or more than {WARM_UP_S:.0f} s")
 
 
 def insert(sumo, trip: Trip, stop_lane: int | None = None) -> None:
@@ -455,63 +265,130 @@ def import_libsumo():
     return libsumo
 
 
-def generate(network: str, seed: int, missions: int, demand: float = 1.0,
-             duration_s: float = 0.0, log_path: str | None = None,
-             repo_root: str | None = None, origin=None, via=None,
-             destination=None, car_following=None, sigma=None, tau=None,
-             accel=None, decel=None) -> dict:
-    """Simulate `network` and return up to `missions` completed long trips at 1 Hz.
+@dataclass
+class Setup:
+    """What every block of one request shares."""
+    sumo: object
+    net_file: Path
+    seed: int
+    demand: float
+    duration_s: float
+    driver: Driver
+    plan: PlacePlan
+    progress: object = None     # callable(kept, wanted, simulated_s), or None
+    wanted: int = 0
 
-    `origin`, `via` and `destination` (optional) make every mission start,
-    pass and end at given places: `LON,LAT[,RADIUS_M]` strings (via:
-    `;`-separated) or (lon, lat[, radius_m]) tuples (via: a list of them).
-    See the module doc and sumo-networks/README.md for the demand model and the
-    returned structure. `car_following` ("krauss" or "eidm") and the vType
-    parameters `sigma`, `tau`, `accel`, `decel` set the driver of every
-    vehicle; all None (default) keeps SUMO's default vehicle type. Raises
-    ValueError for unknown networks, impossible requests, driver values out of
-    range and places that are malformed or outside the network.
+
+@dataclass
+class BlockResult:
+    """The completed missions of one block (sorted by vehicle id) and its counts."""
+    missions: list = field(default_factory=list)
+    teleported: int = 0
+    unfinished: int = 0
+    hard_braking: int = 0
+    simulated_s: float = 0.0
+
+
+def run_block(setup: Setup, block: int, log_path: str, before: BlockResult) -> BlockResult:
+    """Simulate one block in a SUMO run of its own (seeded from (seed, block)).
+
+    `before` holds what earlier blocks gave; it is only used for progress reports.
     """
-    root = Path(repo_root) if repo_root else default_repo_root()
-    name, net_file = resolve_network(network, root)
-    validate_request(seed, missions, demand, duration_s)
-    driver = driver_of(car_following, sigma, tau, accel, decel)
-    plan = place_plan(origin, via, destination)
-    sumo = import_libsumo()
-    if log_path is None:
-        log_path = os.path.join(tempfile.gettempdir(), f"sumo_bridge-{os.getpid()}.log")
-    rng = random.Random(seed)
-    start_sumo(sumo, net_file, seed, log_path, driver)
+    sumo = setup.sumo
+    sumo_seed = stream("sumo", setup.seed, block).randrange(2**31)
+    start_sumo(sumo, setup.net_file, sumo_seed, log_path, setup.driver)
     try:
         net = road_net(sumo)
         if not net.end_edges:
-            raise ValueError(f"network file {net_file} has no edge usable by passenger cars")
-        count = missions + math.ceil(MISSION_SPARE_FRACTION * missions) + 1
-        tail = AUTO_TAIL_S
-        if plan.given():
-            trips, longest_s = place_trips(sumo, net, rng, count, plan)
-            tail = max(tail, AUTO_TAIL_FREE_FLOW_FACTOR * longest_s)
-        else:
-            trips = mission_trips(sumo, net, rng, count)
+            raise ValueError(f"network file {setup.net_file} has no edge usable by passenger cars")
+        trips, tail = block_trips(sumo, net, setup.seed, block_missions(block), setup.plan)
         last_release = trips[-1].depart_s
-        limit = duration_s if duration_s > 0 else min(MAX_DURATION_S, last_release + tail)
-        background = background_trips(sumo, net, rng, demand, limit)
+        limit = setup.duration_s if setup.duration_s > 0 else \
+            min(MAX_DURATION_S, last_release + tail)
+        background = background_trips(sumo, net, stream("background", setup.seed, block),
+                                      setup.demand, limit)
         for trip in sorted(trips + background, key=lambda t: (t.depart_s, t.vehicle_id)):
             is_mission = trip.vehicle_id.startswith("m")
             insert(sumo, trip, net.car_lane[trip.edges[-1]] if is_mission else None)
         state = RunState({t.vehicle_id: t for t in trips})
         while state.pending() and sumo.simulation.getTime() < limit:
             step(sumo, state)
+            now = sumo.simulation.getTime()
+            if setup.progress is not None and now % PROGRESS_EVERY_S == 0:
+                kept = min(setup.wanted, len(before.missions) + len(state.finished))
+                setup.progress(kept, setup.wanted, before.simulated_s + now)
         simulated = float(sumo.simulation.getTime())
     finally:
         sumo.close()
     harsh = {v for v in state.finished if peak_acceleration(state.traces[v]) > MAX_ACCEL_MPS2}
-    done = sorted(state.finished - harsh)
-    return {"network": name, "seed": seed, "dropped_teleported": len(state.teleported),
-            "dropped_unfinished": len(trips) - len(state.finished) - len(state.teleported),
-            "dropped_hard_braking": len(harsh),
-            "simulated_s": simulated, "metadata": extra_metadata(name, driver),
-            "missions": [mission_dict(v, state.trips[v], state.traces[v]) for v in done[:missions]]}
+    return BlockResult([mission_dict(v, state.trips[v], state.traces[v])
+                        for v in sorted(state.finished - harsh)],
+                       len(state.teleported),
+                       len(trips) - len(state.finished) - len(state.teleported),
+                       len(harsh), simulated)
+
+
+def append_log(log_path: str, block: int, block_log: str) -> None:
+    """Append one block's SUMO log to the request's log, under a heading line."""
+    numbers = block_missions(block)
+    with open(log_path, "a", encoding="utf-8") as out:
+        out.write(f"# block {block}: missions m{numbers.start:05d}-m{numbers.stop - 1:05d}\n")
+        with open(block_log, encoding="utf-8", errors="replace") as fh:
+            out.write(fh.read())
+
+
+def generate(network: str, seed: int, missions: int, demand: float = 1.0,
+             duration_s: float = 0.0, log_path: str | None = None,
+             repo_root: str | None = None, origin=None, via=None,
+             destination=None, car_following=None, sigma=None, tau=None,
+             accel=None, decel=None, progress=None) -> dict:
+    """Simulate `network` and return up to `missions` completed long trips at 1 Hz.
+
+    Missions are simulated in blocks (FIRST_BLOCK_MISSIONS), each its own SUMO
+    run, until `missions` have completed or a block completes none; the first
+    `missions` by id are returned, so mission n is the same whatever `missions`.
+    `origin`, `via` and `destination` (optional) make every mission start,
+    pass and end at given places: `LON,LAT[,RADIUS_M]` strings (via:
+    `;`-separated) or (lon, lat[, radius_m]) tuples (via: a list of them).
+    See the module doc and sumo-networks/README.md for the demand model and the
+    returned structure. `car_following` ("krauss" or "eidm") and the vType
+    parameters `sigma`, `tau`, `accel`, `decel` set the driver of every
+    vehicle; all None (default) keeps SUMO's default vehicle type. `progress`,
+    if given, is called as progress(kept, missions, simulated_s) every
+    PROGRESS_EVERY_S simulated seconds. Raises ValueError for unknown networks,
+    impossible requests, driver values out of range and places that are
+    malformed or outside the network.
+    """
+    root = Path(repo_root) if repo_root else default_repo_root()
+    name, net_file = resolve_network(network, root)
+    validate_request(seed, missions, demand, duration_s)
+    setup = Setup(import_libsumo(), net_file, seed, demand, duration_s,
+                  driver_of(car_following, sigma, tau, accel, decel),
+                  place_plan(origin, via, destination), progress, missions)
+    if log_path is None:
+        log_path = os.path.join(tempfile.gettempdir(), f"sumo_bridge-{os.getpid()}.log")
+    open(log_path, "w", encoding="utf-8").close()
+    total, runs = BlockResult(), 0
+    while len(total.missions) < missions:
+        fd, block_log = tempfile.mkstemp(prefix="sumo_bridge-block-", suffix=".log")
+        os.close(fd)
+        try:
+            r = run_block(setup, runs, block_log, total)
+        finally:
+            append_log(log_path, runs, block_log)
+            os.unlink(block_log)
+        runs += 1
+        total = BlockResult(total.missions + r.missions, total.teleported + r.teleported,
+                            total.unfinished + r.unfinished,
+                            total.hard_braking + r.hard_braking,
+                            total.simulated_s + r.simulated_s)
+        if not r.missions:
+            break
+    return {"network": name, "seed": seed, "dropped_teleported": total.teleported,
+            "dropped_unfinished": total.unfinished, "dropped_hard_braking": total.hard_braking,
+            "simulated_s": total.simulated_s, "runs": runs,
+            "metadata": extra_metadata(name, setup.driver),
+            "missions": total.missions[:missions]}
 
 
 def main(argv: list[str] | None = None) -> int:

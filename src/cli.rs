@@ -6,9 +6,11 @@ use h2hev::trajectory::{Strategy, TrajectoryError};
 use h2hev::vehicle::{Arch, Convention};
 use std::path::PathBuf;
 
+mod examples;
+
 /// Optimal H2–NOx trade-off of hydrogen hybrid vehicles on driving missions.
 #[derive(Parser, Debug)]
-#[command(name = "h2hev", version, about, long_about = None)]
+#[command(name = "h2hev", version, about, long_about = None, after_help = examples::TOP)]
 pub struct Cli {
     /// The command to run.
     #[command(subcommand)]
@@ -19,32 +21,40 @@ pub struct Cli {
 #[derive(Subcommand, Debug)]
 pub enum Command {
     /// Write or generate driving cycles.
-    #[command(subcommand)]
+    #[command(subcommand, after_help = examples::CYCLES)]
     Cycles(CyclesCommand),
     /// Print the features of missions (cycle files).
+    #[command(after_help = examples::MISSION)]
     Mission(MissionArgs),
     /// Vehicle parameter files.
-    #[command(subcommand)]
+    #[command(subcommand, after_help = examples::VEHICLE)]
     Vehicle(VehicleCommand),
     /// Simulate the base vehicle on a cycle.
+    #[command(after_help = examples::SIMULATE)]
     Simulate(SimulateArgs),
     /// Compute Pareto fronts (H2 vs NOx) and KPIs of hybrids on a cycle.
+    #[command(after_help = examples::FRONT)]
     Front(FrontArgs),
     /// Benchmarks: DP throughput and front wall time, or the DPM example.
+    #[command(after_help = examples::BENCH)]
     Bench(BenchArgs),
     /// Evaluate many missions (resumable, shardable): rows, fronts, manifest.
-    #[command(after_help = STUDY_HELP)]
+    #[command(after_help = format!("{STUDY_HELP}\n\n{}", examples::STUDY))]
     Study(StudyArgs),
     /// Merge study results (shards) and print KPI tables and statistics.
+    #[command(after_help = examples::TABLE)]
     Table(TableArgs),
     /// Statistics over studies (cities): bootstrap intervals, missions needed, regressions on mission features, figures.
+    #[command(after_help = examples::ANALYSE)]
     Analyse(AnalyseArgs),
     /// Plots of fronts, studies, engine operating points and trajectories.
-    #[command(subcommand)]
+    #[command(subcommand, after_help = examples::PLOT)]
     Plot(PlotCommand),
     /// The paper's study: WLTC fronts, equal-NOx comparisons and Table 5 (report in --out).
+    #[command(after_help = examples::PAPER)]
     Paper(PaperArgs),
     /// Calibrate vehicle parameters against published targets (Nelder–Mead; resumable).
+    #[command(after_help = examples::CALIBRATE)]
     Calibrate(CalibrateArgs),
 }
 
@@ -52,6 +62,7 @@ pub enum Command {
 #[derive(Subcommand, Debug)]
 pub enum CyclesCommand {
     /// Write the standard cycles (WLTC class 3b, highway, mountain, real driving).
+    #[command(after_help = examples::CYCLES_STANDARD)]
     Standard {
         /// Output folder.
         #[arg(long, default_value = "cycles")]
@@ -59,10 +70,12 @@ pub enum CyclesCommand {
     },
     /// Generate missions by simulating a SUMO network (needs the `sumo` feature
     /// and the Python environment of scripts/setup.sh).
+    #[command(after_help = examples::CYCLES_GENERATE)]
     Generate(GenerateArgs),
     /// Realism statistics of cycle sets (RPA, v·a+ 95th percentile per RDE
     /// speed class, stops, idling, hard braking, SAFD) and the SAFD distance
     /// of each set to a reference set.
+    #[command(after_help = examples::CYCLES_COMPARE)]
     Compare(CompareArgs),
 }
 
@@ -102,7 +115,9 @@ pub struct GenerateArgs {
     /// Network name (sumo-networks/<name>) or path to a .net.xml(.gz) file.
     #[arg(long)]
     pub network: String,
-    /// Completed missions wanted.
+    /// Completed missions wanted. They are simulated in blocks of 16, 32,
+    /// 64, ... missions (one SUMO run each), so mission n of a seed is the same
+    /// whatever this count.
     #[arg(long)]
     pub missions: usize,
     /// Seed of the demand and of SUMO, in [0, 2^31).
@@ -119,7 +134,8 @@ pub struct GenerateArgs {
     /// Background traffic multiplier, in (0, 5].
     #[arg(long, default_value_t = 1.0)]
     pub demand: f64,
-    /// Simulated time limit in s (0 = automatic).
+    /// Simulated time limit of each SUMO run in s (0 = automatic; else more
+    /// than the 600 s of background traffic before the first mission).
     #[arg(long, default_value_t = 0.0)]
     pub duration: f64,
     /// SUMO log file (default: a temporary file).
@@ -240,12 +256,14 @@ pub struct MissionArgs {
 #[derive(Subcommand, Debug)]
 pub enum VehicleCommand {
     /// Write the default parameter set as TOML.
+    #[command(after_help = examples::VEHICLE_DUMP)]
     Dump {
         /// Output file (standard output when absent).
         #[arg(long)]
         out: Option<PathBuf>,
     },
     /// Check a parameter file and print a summary.
+    #[command(after_help = examples::VEHICLE_CHECK)]
     Check {
         /// The TOML file.
         file: PathBuf,
@@ -471,6 +489,7 @@ pub struct AnalyseArgs {
 #[derive(Subcommand, Debug)]
 pub enum PlotCommand {
     /// Normalised H2–NOx fronts of one mission of a study (all its architectures).
+    #[command(after_help = examples::PLOT_FRONT)]
     Front {
         /// Study folder (or a folder of <mission>_<arch>.csv front files).
         dir: PathBuf,
@@ -482,6 +501,7 @@ pub enum PlotCommand {
         out: PathBuf,
     },
     /// KPI histograms and ΔH2 against mission features for study folders.
+    #[command(after_help = examples::PLOT_STUDY)]
     Study {
         /// Study folders (merged like `h2hev table`).
         #[arg(required = true)]
@@ -494,6 +514,7 @@ pub enum PlotCommand {
         fronts: bool,
     },
     /// Engine operating points of S★ and S▲ on the NOx map, for one cycle.
+    #[command(after_help = examples::PLOT_ENGINE)]
     Engine {
         /// Cycle file (any format of README "Formats").
         file: PathBuf,
@@ -516,6 +537,7 @@ pub enum PlotCommand {
     /// Figures (SVG and PNG) of the trajectories of `front --trajectories`:
     /// engine points on the efficiency and NOx maps, parallel-mode torque
     /// split, SoC over time, EV-mode energy.
+    #[command(after_help = examples::PLOT_TRAJECTORIES)]
     Trajectories {
         /// Folder of `front --out` (or its trajectories/ subfolder).
         dir: PathBuf,
@@ -612,6 +634,7 @@ pub struct BenchArgs {
 #[derive(Subcommand, Debug)]
 pub enum BenchProblem {
     /// The DPM parallel-HEV example on JN10-15 with DPM's conventions.
+    #[command(after_help = examples::BENCH_DPM_HEV)]
     DpmHev {
         /// SoC grid points.
         #[arg(long, default_value_t = 61)]

@@ -4,6 +4,25 @@
 
 use std::fmt;
 
+/// Serialises an `f64` as itself when finite and as a missing value
+/// otherwise: an empty CSV cell, `null` in JSON (for
+/// `#[serde(serialize_with = "crate::numfmt::finite")]`).
+pub fn finite<S: serde::Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
+    if x.is_finite() {
+        s.serialize_f64(*x)
+    } else {
+        s.serialize_none()
+    }
+}
+
+/// [`finite`] for an optional value; `None` is missing too.
+pub fn finite_opt<S: serde::Serializer>(x: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
+    match x {
+        Some(v) => finite(v, s),
+        None => s.serialize_none(),
+    }
+}
+
 /// Magnitudes from this one up print in scientific notation.
 const SCIENTIFIC_FROM: f64 = 1e6;
 /// Non-zero magnitudes below this one print in scientific notation.

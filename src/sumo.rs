@@ -1,8 +1,10 @@
 //! SUMO-coupled mission generation (feature `sumo`).
 //!
-//! One call simulates a whole network with libsumo and returns every completed
-//! mission trip at 1 Hz ([`Generated`]). The simulation itself, the demand model
-//! and the rules by which trips are dropped live in `scripts/sumo_bridge.py`
+//! One call simulates a network with libsumo, in one run per block of missions
+//! (16, 32, 64, ...: mission n of a seed is the same whatever the count), and
+//! returns every completed mission trip at 1 Hz ([`Generated`]). The
+//! simulation itself, the demand model and the rules by which trips are
+//! dropped live in `scripts/sumo_bridge.py`
 //! (see `sumo-networks/README.md`); this module embeds Python (pyo3), prepares
 //! it and calls the bridge's `generate`:
 //!
@@ -20,19 +22,21 @@
 //!    `PROJ_LIB` and `PROJ_DATA` to its `data/proj`, then libsumo is imported.
 //! 4. `<root>/scripts/sumo_bridge.py` is loaded from its path and
 //!    `generate(network, seed, missions, demand, duration_s, log_path, repo_root,
-//!    origin=, via=, destination=, car_following=, sigma=, tau=, accel=, decel=)`
-//!    is called (places as `(lon, lat, radius_m)` tuples, see [`Place`]; the
-//!    driver as in [`Driver`], `None` for what it leaves at SUMO's default); the
-//!    returned float arrays are copied through the buffer protocol.
+//!    origin=, via=, destination=, car_following=, sigma=, tau=, accel=, decel=,
+//!    progress=)` is called (places as `(lon, lat, radius_m)` tuples, see
+//!    [`Place`]; the driver as in [`Driver`], `None` for what it leaves at SUMO's
+//!    default; `progress` a Python callable wrapping a [`ProgressFn`], or `None`);
+//!    the returned float arrays are copied through the buffer protocol.
 //!
 //! Errors from the bridge (a `ValueError` for an unknown network or an
 //! impossible request) keep the Python message.
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList, PyTraceback};
+use pyo3::types::{PyCFunction, PyDict, PyList, PyTraceback, PyTuple};
 
 mod convert;
 mod driver;
@@ -161,6 +165,20 @@ impl Request {
     }
 }
 
+/// How far a generation request is; reported every 60 simulated seconds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GenerateProgress {
+    /// Missions completed so far (at most `wanted`).
+    pub kept: usize,
+    /// Missions wanted.
+    pub wanted: usize,
+    /// Simulated time so far, s, summed over the runs.
+    pub simulated_s: f64,
+}
+
+/// A progress callback of [`SumoEnv::generate_with_progress`].
+pub type ProgressFn = Arc<dyn Fn(GenerateProgress) + Send + Sync>;
+
 /// Where the bridge and the Python environment are.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct SumoEnv {
@@ -184,8 +202,21 @@ impl SumoEnv {
         self.repo_root.join(BRIDGE_SCRIPT)
     }
 
-    /// Runs one simulation and returns its completed missions.
+    /// Simulates the request and returns its completed missions.
     pub fn generate(&self, request: &Request) -> Result<Generated, SumoError> {
+        self.run(request, None)
+    }
+
+    /// As [`SumoEnv::generate`], calling `progress` every 60 simulated seconds.
+    pub fn generate_with_progress(
+        &self,
+        request: &Request,
+        progress: ProgressFn,
+    ) -> Result<Generated, SumoError> {
+        self.run(request, Some(progress))
+    }
+
+    fn run(&self, request: &Request, progress: Option<ProgressFn>) -> Result<Generated, SumoError> {
         if !self.venv.join("pyvenv.cfg").is_file() {
             return Err(SumoError::NoVenv {
                 path: self.venv.clone(),
@@ -196,7 +227,7 @@ impl SumoEnv {
             let site_packages = self.site_packages(py)?;
             prepare_interpreter(py, &self.venv, &site_packages)?;
             let bridge = load_bridge(py, &self.bridge_path())?;
-            run_bridge(py, &bridge, request, &self.repo_root)
+            run_bridge(py, &bridge, request, &self.repo_root, progress)
         })
     }
 
@@ -253,7 +284,7 @@ fn has_site_packages(lib: &Path, version: &str) -> bool {
         .is_dir()
 }
 
-/// Runs one simulation with the located environment ([`SumoEnv::locate`]).
+/// Simulates the request with the located environment ([`SumoEnv::locate`]).
 pub fn generate(request: &Request) -> Result<Generated, SumoError> {
     SumoEnv::locate()?.generate(request)
 }
@@ -445,6 +476,7 @@ fn run_bridge(
     bridge: &Bound<'_, PyModule>,
     r: &Request,
     repo_root: &Path,
+    progress: Option<ProgressFn>,
 ) -> Result<Generated, SumoError> {
     let log_path = r.log_path.clone().unwrap_or_else(|| {
         std::env::temp_dir().join(format!("h2hev-sumo-{}.log", std::process::id()))
@@ -461,7 +493,7 @@ fn run_bridge(
         .map_err(wrap)?;
     let log = log_path.to_string_lossy().into_owned();
     let root = repo_root.to_string_lossy().into_owned();
-    let result = kwargs(py, r)
+    let result = kwargs(py, r, progress)
         .and_then(|kwargs| {
             bridge.getattr("generate")?.call(
                 (
@@ -481,8 +513,13 @@ fn run_bridge(
 }
 
 /// Keyword arguments: `origin`, `via`, `destination` as `(lon, lat, radius_m)`
-/// tuples; `car_following`, `sigma`, `tau`, `accel`, `decel` (`None` = default).
-fn kwargs<'py>(py: Python<'py>, r: &Request) -> PyResult<Bound<'py, PyDict>> {
+/// tuples; `car_following`, `sigma`, `tau`, `accel`, `decel` (`None` = default);
+/// `progress` a callable `(kept, wanted, simulated_s)` or `None`.
+fn kwargs<'py>(
+    py: Python<'py>,
+    r: &Request,
+    progress: Option<ProgressFn>,
+) -> PyResult<Bound<'py, PyDict>> {
     let tuple = |p: &Place| (p.lon, p.lat, p.radius_m);
     let kwargs = PyDict::new(py);
     kwargs.set_item("origin", r.origin.as_ref().map(tuple))?;
@@ -498,7 +535,29 @@ fn kwargs<'py>(py: Python<'py>, r: &Request) -> PyResult<Bound<'py, PyDict>> {
     ] {
         kwargs.set_item(key, value)?;
     }
+    match progress {
+        Some(f) => kwargs.set_item("progress", progress_callable(py, f)?)?,
+        None => kwargs.set_item("progress", py.None())?,
+    }
     Ok(kwargs)
+}
+
+/// A Python callable `(kept, wanted, simulated_s)` that forwards to `f`.
+fn progress_callable(py: Python<'_>, f: ProgressFn) -> PyResult<Bound<'_, PyCFunction>> {
+    PyCFunction::new_closure(
+        py,
+        Some(c"progress"),
+        None,
+        move |args: &Bound<'_, PyTuple>, _kwargs: Option<&Bound<'_, PyDict>>| -> PyResult<()> {
+            let (kept, wanted, simulated_s): (usize, usize, f64) = args.extract()?;
+            f(GenerateProgress {
+                kept,
+                wanted,
+                simulated_s,
+            });
+            Ok(())
+        },
+    )
 }
 
 #[cfg(test)]

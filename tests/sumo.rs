@@ -8,7 +8,10 @@
 
 #![cfg(feature = "sumo")]
 
+mod common;
+
 use assert_cmd::Command;
+use common::on_a_terminal;
 use h2hev::cycle::{Cycle, GradeOptions};
 use h2hev::sumo::{self, Request};
 use predicates::prelude::PredicateBooleanExt;
@@ -159,6 +162,53 @@ fn smoothed_grades_of_monaco_missions_have_p99_at_most_15_percent() {
     grades.sort_by(f64::total_cmp);
     let p99 = grades[(0.99 * (grades.len() - 1) as f64).round() as usize];
     assert!(p99 <= 0.15, "p99 |grade| = {:.1} %", 100.0 * p99);
+}
+
+#[test]
+fn mission_n_of_a_seed_is_the_same_whatever_the_mission_count() {
+    let (two, four) = (out_dir("count-2"), out_dir("count-4"));
+    let args = |n: &str, out: &Path| -> Vec<String> {
+        ["cycles", "generate", "--network", "monaco", "--seed", "1"]
+            .into_iter()
+            .chain(["--duration", DURATION, "--missions", n, "--out"])
+            .map(String::from)
+            .chain([out.display().to_string()])
+            .collect()
+    };
+    // The run of two on a terminal shows the progress of the simulation.
+    let two_args = args("2", &two);
+    let shown = on_a_terminal(
+        repo(),
+        &two_args.iter().map(String::as_str).collect::<Vec<_>>(),
+    );
+    assert!(
+        shown.contains("/2 missions, ETA") && shown.contains("simulated"),
+        "{shown}"
+    );
+    let piped = h2hev().args(args("4", &four)).assert().success();
+    let stderr = String::from_utf8_lossy(&piped.get_output().stderr).into_owned();
+    assert!(!stderr.contains("ETA"), "no bar when piped: {stderr}");
+    let (a, b) = (files(&two), files(&four));
+    assert_eq!(a.len(), 3, "two cycles and the index: {:?}", a.keys());
+    assert_eq!(b.len(), 5, "four cycles and the index: {:?}", b.keys());
+    for (name, bytes) in a.iter().filter(|(n, _)| *n != "index.csv") {
+        assert!(
+            b.get(name) == Some(bytes),
+            "{name} differs between --missions 2 and 4"
+        );
+    }
+    let rows = |m: &BTreeMap<String, Vec<u8>>| {
+        String::from_utf8(m["index.csv"].clone())
+            .unwrap()
+            .lines()
+            .map(String::from)
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(
+        rows(&a)[..],
+        rows(&b)[..3],
+        "the index of two is the head of four's"
+    );
 }
 
 #[test]

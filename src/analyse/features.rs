@@ -102,20 +102,28 @@ impl Feature {
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct MissionFeatures {
     /// Climb per km, m/km.
+    #[serde(serialize_with = "crate::numfmt::finite")]
     pub climb_m_per_km: f64,
     /// Stops per km.
+    #[serde(serialize_with = "crate::numfmt::finite")]
     pub stops_per_km: f64,
     /// Mean speed, km/h.
+    #[serde(serialize_with = "crate::numfmt::finite")]
     pub mean_speed_kmh: f64,
     /// Braking energy / positive wheel work.
+    #[serde(serialize_with = "crate::numfmt::finite")]
     pub braking_share: f64,
     /// Duration, min.
+    #[serde(serialize_with = "crate::numfmt::finite")]
     pub duration_min: f64,
     /// Distance, km.
+    #[serde(serialize_with = "crate::numfmt::finite")]
     pub distance_km: f64,
     /// Share of time at standstill.
+    #[serde(serialize_with = "crate::numfmt::finite")]
     pub idle_share: f64,
     /// Relative positive acceleration, m/s².
+    #[serde(serialize_with = "crate::numfmt::finite")]
     pub rpa_mps2: f64,
 }
 

@@ -391,16 +391,27 @@ struct StatsCsv<'a> {
     arch: Arch,
     kpi: &'static str,
     n: usize,
+    #[serde(serialize_with = "crate::numfmt::finite")]
     mean: f64,
+    #[serde(serialize_with = "crate::numfmt::finite")]
     mean_ci_lo: f64,
+    #[serde(serialize_with = "crate::numfmt::finite")]
     mean_ci_hi: f64,
+    #[serde(serialize_with = "crate::numfmt::finite")]
     std: f64,
+    #[serde(serialize_with = "crate::numfmt::finite")]
     p5: f64,
+    #[serde(serialize_with = "crate::numfmt::finite")]
     p25: f64,
+    #[serde(serialize_with = "crate::numfmt::finite")]
     p50: f64,
+    #[serde(serialize_with = "crate::numfmt::finite")]
     p75: f64,
+    #[serde(serialize_with = "crate::numfmt::finite")]
     p95: f64,
+    #[serde(serialize_with = "crate::numfmt::finite")]
     s_tri_reachable_share: f64,
+    #[serde(serialize_with = "crate::numfmt::finite")]
     half_width: f64,
     needed_missions: Option<u64>,
 }
@@ -432,19 +443,30 @@ struct RegressionCsv<'a> {
     arch: Arch,
     kpi: &'static str,
     n: usize,
+    #[serde(serialize_with = "crate::numfmt::finite_opt")]
     r2: Option<f64>,
+    #[serde(serialize_with = "crate::numfmt::finite_opt")]
     adj_r2: Option<f64>,
     resamples_used: usize,
     rank: Option<usize>,
     feature: &'static str,
+    #[serde(serialize_with = "crate::numfmt::finite_opt")]
     beta: Option<f64>,
+    #[serde(serialize_with = "crate::numfmt::finite_opt")]
     beta_ci_lo: Option<f64>,
+    #[serde(serialize_with = "crate::numfmt::finite_opt")]
     beta_ci_hi: Option<f64>,
+    #[serde(serialize_with = "crate::numfmt::finite_opt")]
     std_error: Option<f64>,
+    #[serde(serialize_with = "crate::numfmt::finite_opt")]
     t: Option<f64>,
+    #[serde(serialize_with = "crate::numfmt::finite_opt")]
     r2_drop: Option<f64>,
+    #[serde(serialize_with = "crate::numfmt::finite_opt")]
     raw: Option<f64>,
+    #[serde(serialize_with = "crate::numfmt::finite_opt")]
     vif: Option<f64>,
+    #[serde(serialize_with = "crate::numfmt::finite_opt")]
     r: Option<f64>,
     matters: Option<bool>,
     note: &'a str,
@@ -519,9 +541,13 @@ struct FeaturesKey<'a> {
 /// The trailing columns of `features.csv`.
 #[derive(Serialize)]
 struct KpiColumns {
+    #[serde(serialize_with = "crate::numfmt::finite")]
     dh2_add: f64,
+    #[serde(serialize_with = "crate::numfmt::finite")]
     dh2: f64,
+    #[serde(serialize_with = "crate::numfmt::finite")]
     f_x: f64,
+    #[serde(serialize_with = "crate::numfmt::finite")]
     equal_nox_h2_saving: f64,
 }
 

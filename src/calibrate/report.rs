@@ -9,6 +9,15 @@ use crate::study::write_atomic;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+/// A number with 4 significant digits; missing (an empty CSV cell) when not finite.
+fn num_cell(v: f64) -> Cell {
+    if v.is_finite() {
+        Cell::Text(num(v))
+    } else {
+        Cell::Missing
+    }
+}
+
 /// Target, published value, tolerance, ours at the start and at the best
 /// point (fine grid), and whether each is met.
 pub fn residual_table(spec: &CalibrationSpec, res: &CalibrationResult) -> Table {
@@ -32,11 +41,11 @@ pub fn residual_table(spec: &CalibrationSpec, res: &CalibrationResult) -> Table 
         .map(|(i, tg)| {
             vec![
                 Cell::text(tg.kpi.to_string()),
-                Cell::text(num(tg.value)),
-                Cell::text(num(tg.tol)),
-                Cell::text(num(res.start.y[i])),
-                Cell::text(num(res.best.y[i])),
-                Cell::text(num(res.best.y[i] - tg.value)),
+                num_cell(tg.value),
+                num_cell(tg.tol),
+                num_cell(res.start.y[i]),
+                num_cell(res.best.y[i]),
+                num_cell(res.best.y[i] - tg.value),
                 Cell::text(if res.best.met(spec, i) { "yes" } else { "no" }),
             ]
         })
@@ -63,12 +72,8 @@ pub fn sensitivity_table(spec: &CalibrationSpec, res: &CalibrationResult) -> Tab
         .iter()
         .enumerate()
         .map(|(i, p)| {
-            let mut r = vec![Cell::text(p.key.clone()), Cell::text(num(res.best.x[i]))];
-            r.extend(
-                res.sensitivity.per_tenth[i]
-                    .iter()
-                    .map(|v| Cell::text(num(*v))),
-            );
+            let mut r = vec![Cell::text(p.key.clone()), num_cell(res.best.x[i])];
+            r.extend(res.sensitivity.per_tenth[i].iter().map(|v| num_cell(*v)));
             r
         })
         .collect();
@@ -106,9 +111,9 @@ pub fn conflict_table(spec: &CalibrationSpec, res: &CalibrationResult) -> Table 
                 Cell::Int(c.met.0),
                 Cell::Int(c.met.1),
                 Cell::Int(c.met.2),
-                Cell::text(num(c.best_joint.0)),
+                num_cell(c.best_joint.0),
                 Cell::Int(c.best_joint.1),
-                Cell::text(num(c.cosine)),
+                num_cell(c.cosine),
             ]
         })
         .collect();
@@ -139,9 +144,9 @@ pub fn unreachable_table(spec: &CalibrationSpec, res: &CalibrationResult) -> Tab
             let t = &spec.targets[u.target];
             vec![
                 Cell::Text(t.kpi.to_string()),
-                Cell::Text(num(t.value)),
-                Cell::Text(num(t.tol)),
-                Cell::Text(num(u.closest.0)),
+                num_cell(t.value),
+                num_cell(t.tol),
+                num_cell(u.closest.0),
                 Cell::Int(u.closest.1),
             ]
         })

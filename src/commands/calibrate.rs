@@ -5,7 +5,6 @@ use anyhow::{Context, Result};
 use h2hev::calibrate::{calibrate, write_files, CalibrationSpec, Phase, PointResult, RunOptions};
 use h2hev::paper::urban_cycle;
 use h2hev::vehicle::VehicleParams;
-use indicatif::{ProgressBar, ProgressStyle};
 use std::path::Path;
 use std::process::ExitCode;
 use std::sync::Mutex;
@@ -26,13 +25,7 @@ pub fn run(a: CalibrateArgs) -> Result<ExitCode> {
         Some(p) => super::load_cycle(p, &InputArgs { vehicle_id: None })?,
         None => urban_cycle().context("reading the built-in urban cycle")?,
     };
-    let bar = ProgressBar::new(spec.search.max_evals as u64);
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{spinner} [{elapsed_precise}] {wide_bar} {pos}/{len} evaluations {msg}",
-        )
-        .expect("the template is valid"),
-    );
+    let bar = super::progress::bar(spec.search.max_evals as u64, "evaluations");
     let best = Mutex::new(f64::INFINITY);
     let progress = |phase: Phase, p: &PointResult| {
         if phase == Phase::Search {

@@ -43,11 +43,15 @@ fn generate(_args: GenerateArgs) -> Result<ExitCode> {
     )
 }
 
-/// Simulates the network once, writes the cycles and the index, prints a summary.
+/// Simulates the network (one run per block of missions), writes the cycles
+/// and the index, prints a summary.
 #[cfg(feature = "sumo")]
 fn generate(a: GenerateArgs) -> Result<ExitCode> {
     use crate::cli::CarFollowingArg;
-    use h2hev::sumo::{parse_places, CarFollowing, Driver, Place, Request, SumoEnv};
+    use h2hev::sumo::{
+        parse_places, CarFollowing, Driver, GenerateProgress, Place, Request, SumoEnv,
+    };
+    use std::sync::Arc;
     use std::time::Instant;
 
     let started = Instant::now();
@@ -89,7 +93,15 @@ fn generate(a: GenerateArgs) -> Result<ExitCode> {
         .validated()?,
     };
     let env = SumoEnv::locate()?;
-    let generated = env.generate(&request)?;
+    let bar = super::progress::bar(request.missions as u64, "missions");
+    let shown = bar.clone();
+    let report = move |p: GenerateProgress| {
+        shown.set_position(p.kept as u64);
+        shown.set_message(format!("simulated {:.0} s", p.simulated_s));
+    };
+    let generated = env.generate_with_progress(&request, Arc::new(report));
+    bar.finish_and_clear();
+    let generated = generated?;
     out_plan.apply()?;
     generated
         .write_outputs(&a.out)
@@ -101,12 +113,14 @@ fn generate(a: GenerateArgs) -> Result<ExitCode> {
     }
     println!(
         "{written} missions written to {} (dropped: {} teleported, {} unfinished, \
-         {} hard braking; simulated {:.0} s; wall {:.1} s, {:.1} missions/min)",
+         {} hard braking; simulated {:.0} s in {} SUMO run{}; wall {:.1} s, {:.1} missions/min)",
         a.out.display(),
         generated.dropped_teleported,
         generated.dropped_unfinished,
         generated.dropped_hard_braking,
         generated.simulated_s,
+        generated.runs,
+        if generated.runs == 1 { "" } else { "s" },
         wall_s,
         written as f64 / (wall_s / 60.0).max(1e-9),
     );

@@ -1,6 +1,6 @@
 //! `h2hev front`.
 
-use super::{load_mission, load_params, print_json_list, settings_from, trajectory};
+use super::{load_mission, load_params, print_json_list, progress, settings_from, trajectory};
 use crate::cli::FrontArgs;
 use anyhow::{Context, Result};
 use h2hev::evaluate::{evaluate_arch, ArchResult, Settings};
@@ -12,6 +12,7 @@ use h2hev::study::front_file_name;
 use h2hev::trajectory::Trajectory;
 use h2hev::vehicle::Convention;
 use h2hev::vehicle::{Arch, VehicleParams};
+use indicatif::ProgressBar;
 use serde::Serialize;
 use std::process::ExitCode;
 
@@ -128,10 +129,15 @@ fn solve(
     arch: Arch,
     s: &Settings,
     conv: bool,
+    bar: &ProgressBar,
 ) -> Result<(ArchResult, Option<Convergence>)> {
+    bar.set_message(arch.name());
     let r = evaluate_arch(params, m, base, arch, s)?;
+    bar.inc(1);
     let c = if conv {
+        bar.set_message(format!("{arch} on the refined grid"));
         let fine = evaluate_arch(params, m, base, arch, &s.refined())?;
+        bar.inc(1);
         Some(Convergence::between(&r.kpis, &fine.kpis))
     } else {
         None
@@ -146,6 +152,8 @@ pub fn run(a: FrontArgs) -> Result<ExitCode> {
     let settings = settings_from(&a.model, &a.grid)?;
     let mission = load_mission(&a.file, &a.input, &settings)?;
     let base = simulate_base(&params, &mission)?;
+    let steps = 1 + usize::from(a.check_convergence) + usize::from(!strategies.is_empty());
+    let bar = progress::bar((archs.len() * steps) as u64, "solves");
     let results = archs
         .iter()
         .map(|&arch| {
@@ -156,9 +164,14 @@ pub fn run(a: FrontArgs) -> Result<ExitCode> {
                 arch,
                 &settings,
                 a.check_convergence,
+                &bar,
             )
         })
-        .collect::<Result<Vec<_>>>()?;
+        .collect::<Result<Vec<_>>>();
+    if strategies.is_empty() {
+        bar.finish_and_clear();
+    }
+    let results = results?;
     let mut json: Vec<FrontJson> = results
         .iter()
         .map(|(r, c)| to_json(&mission, r, *c))
@@ -188,10 +201,14 @@ pub fn run(a: FrontArgs) -> Result<ExitCode> {
     if !strategies.is_empty() {
         let mut all = Vec::new();
         for ((r, _), j) in results.iter().zip(&mut json) {
-            let t = trajectory::trace(&params, &mission, &base, &settings, r, &strategies)?;
+            bar.set_message(format!("{} trajectories", r.arch));
+            let t = trajectory::trace(&params, &mission, &base, &settings, r, &strategies);
+            bar.inc(1);
+            let t = t?;
             all.extend(t.iter().cloned());
             j.trajectories = a.json.then_some(t);
         }
+        bar.finish_and_clear();
         if let Some(dir) = &a.out {
             trajectory::write(dir, &a.model, &mission, &base, &all)?;
         }

@@ -8,6 +8,7 @@ mod front;
 mod mission;
 mod paper;
 mod plot;
+mod progress;
 mod simulate;
 mod study;
 mod table;

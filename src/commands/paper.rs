@@ -1,10 +1,10 @@
 //! `h2hev paper`.
 
-use super::{raw_params, settings_from};
+use super::{progress, raw_params, settings_from};
 use crate::cli::{InputArgs, PaperArgs};
 use anyhow::{Context, Result};
 use h2hev::paper::{
-    paper_cycles, read_index, run_paper, run_set, run_summary, select_urban, urban_cycle,
+    paper_cycles, read_index, run_paper, run_set, run_summary, select_urban, set_size, urban_cycle,
     write_report, Before, MissionSet, PaperError, PaperStudy, URBAN_RULE,
 };
 use h2hev::vehicle::Convention;
@@ -72,8 +72,18 @@ pub fn run(a: PaperArgs) -> Result<ExitCode> {
         None => urban_cycle().context("reading the built-in urban cycle")?,
     };
     let cycles = paper_cycles(urban)?;
-    let progress = |run: &_| eprintln!("paper: {}", run_summary(run));
-    let main = run_paper(&params, convention, &settings, &cycles, &progress)?;
+    let runs = cycles.len() * (1 + usize::from(!a.no_other_convention));
+    let missions = sets.iter().map(set_size).sum::<Result<usize, _>>()?;
+    let bar = progress::bar((runs + missions) as u64, "cycles and missions");
+    let on_cycle = |run: &_| {
+        bar.inc(1);
+        progress::line(&bar, format!("paper: {}", run_summary(run)));
+    };
+    let on_mission = |id: &str| {
+        bar.inc(1);
+        bar.set_message(id.to_string());
+    };
+    let main = run_paper(&params, convention, &settings, &cycles, &on_cycle)?;
     let fair = if a.no_other_convention {
         None
     } else {
@@ -81,22 +91,29 @@ pub fn run(a: PaperArgs) -> Result<ExitCode> {
             Convention::Paper => Convention::Fair,
             Convention::Fair => Convention::Paper,
         };
-        eprintln!("paper: the same cycles under the {other} convention");
+        progress::line(
+            &bar,
+            format!("paper: the same cycles under the {other} convention"),
+        );
         Some(run_paper(
             &other.apply(&raw),
             other,
             &settings,
             &cycles,
-            &progress,
+            &on_cycle,
         )?)
     };
     let sets = sets
         .iter()
         .map(|s| {
-            eprintln!("paper: mission set {} ({})", s.label, s.dir.display());
-            run_set(&params, &settings, s)
+            progress::line(
+                &bar,
+                format!("paper: mission set {} ({})", s.label, s.dir.display()),
+            );
+            run_set(&params, &settings, s, &on_mission)
         })
         .collect::<Result<Vec<_>, _>>()?;
+    bar.finish_and_clear();
     let study = PaperStudy {
         main,
         fair,

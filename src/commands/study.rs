@@ -1,13 +1,13 @@
 //! `h2hev study`.
 
 use super::front::parse_archs;
+use super::progress;
 use super::{load_params, read_options, settings_from};
 use crate::cli::StudyArgs;
 use anyhow::Result;
 use h2hev::study::{collect_inputs, run_study, Progress, StudyConfig, StudyDir};
 use h2hev::vehicle::Convention;
-use indicatif::{ProgressBar, ProgressStyle};
-use std::io::IsTerminal;
+use indicatif::ProgressBar;
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -20,18 +20,8 @@ struct Reporter {
 
 impl Reporter {
     fn new() -> Self {
-        let bar = std::io::stderr().is_terminal().then(|| {
-            let b = ProgressBar::new(0);
-            b.set_style(
-                ProgressStyle::with_template(
-                    "{spinner} [{elapsed_precise}] {wide_bar} {pos}/{len} missions, ETA {eta} {msg}",
-                )
-                .expect("the template is valid"),
-            );
-            b
-        });
         Self {
-            bar,
+            bar: progress::shown().then(|| progress::bar(0, "missions")),
             total: AtomicUsize::new(0),
             done: AtomicUsize::new(0),
         }

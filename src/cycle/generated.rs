@@ -58,7 +58,7 @@ pub struct GeneratedMission {
     pub distance_m: Vec<f64>,
 }
 
-/// The result of one simulation run.
+/// The result of one generation request (one SUMO run per block of missions).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Generated {
     /// Network name (e.g. `monaco`, or the stem of a `.net.xml(.gz)` file).
@@ -74,8 +74,10 @@ pub struct Generated {
     /// Missions dropped because their trace brakes harder than
     /// [`MAX_ACCEL_MPS2`](crate::cycle::MAX_ACCEL_MPS2) (SUMO's emergency braking).
     pub dropped_hard_braking: usize,
-    /// Simulated time in s.
+    /// Simulated time in s, summed over the runs.
     pub simulated_s: f64,
+    /// SUMO runs (blocks of 16, 32, 64, ... missions) simulated.
+    pub runs: usize,
     /// Further `(key, value)` comment lines of every cycle file, after `# route`.
     pub metadata: Vec<(String, String)>,
     /// Completed missions, sorted by vehicle id.
@@ -278,6 +280,7 @@ mod tests {
             dropped_unfinished: 1,
             dropped_hard_braking: 0,
             simulated_s: 100.0,
+            runs: 1,
             metadata: Vec::new(),
             missions: vec![mission("m00002"), mission("m00001")],
         }

@@ -75,7 +75,8 @@ impl Before {
     }
 }
 
-fn arrow(before: f64, after: f64) -> Cell {
+/// "before → after" (Markdown and LaTeX), then before and after as CSV numbers.
+fn arrow(before: f64, after: f64) -> [Cell; 3] {
     let f = |v: f64| {
         if v.is_finite() {
             format!("{v:.1}")
@@ -83,7 +84,35 @@ fn arrow(before: f64, after: f64) -> Cell {
             "–".into()
         }
     };
-    Cell::Text(format!("{} → {}", f(before), f(after)))
+    [
+        Cell::Text(format!("{} → {}", f(before), f(after))),
+        Cell::Num(before, 1),
+        Cell::Num(after, 1),
+    ]
+}
+
+/// The paper's three values as "a / b / c" (Markdown and LaTeX), then as CSV
+/// numbers; missing where the paper has none.
+fn paper_cells(values: Option<[f64; 3]>) -> [Cell; 4] {
+    match values {
+        Some(v) => [
+            Cell::Text(format!("{:.1} / {:.1} / {:.1}", v[0], v[1], v[2])),
+            Cell::Num(v[0], 1),
+            Cell::Num(v[1], 1),
+            Cell::Num(v[2], 1),
+        ],
+        None => [Cell::Missing, Cell::Missing, Cell::Missing, Cell::Missing],
+    }
+}
+
+/// A column shown as "before → after", and its two CSV columns `<key>_before`
+/// and `<key>_after`.
+fn arrow_columns(title: &str, key: &str) -> [Column; 3] {
+    [
+        Column::new(title, key, false).text_only(),
+        Column::new(title, &format!("{key}_before"), true).csv_only(),
+        Column::new(title, &format!("{key}_after"), true).csv_only(),
+    ]
 }
 
 /// Every Table-5 value and WLTC comparison, before → after, with the paper's.
@@ -101,21 +130,17 @@ pub fn before_after_table(res: &PaperResults, before: &Before) -> Table {
             let paper = (arch == Arch::Mixed)
                 .then(|| run.which.paper_table5())
                 .flatten()
-                .map_or("–".to_string(), |t| {
-                    format!(
-                        "{:.1} / {:.1} / {:.1}",
-                        t.dh2_add * 100.0,
-                        t.dh2 * 100.0,
-                        t.f_x * 100.0
-                    )
-                });
-            rows.push(vec![
-                Cell::Text(format!("{}, {}", run.which.label(), arch.name())),
-                arrow(b[0], k.dh2_add * 100.0),
-                arrow(b[1], k.dh2 * 100.0),
-                arrow(b[2], k.f_x * 100.0),
-                Cell::Text(paper),
-            ]);
+                .map(|t| [t.dh2_add, t.dh2, t.f_x].map(|x| x * 100.0));
+            let mut row = vec![Cell::Text(format!(
+                "{}, {}",
+                run.which.label(),
+                arch.name()
+            ))];
+            row.extend(arrow(b[0], k.dh2_add * 100.0));
+            row.extend(arrow(b[1], k.dh2 * 100.0));
+            row.extend(arrow(b[2], k.f_x * 100.0));
+            row.extend(paper_cells(paper));
+            rows.push(row);
         }
     }
     if let Some(w) = res.run(PaperCycle::Wltc) {
@@ -123,13 +148,17 @@ pub fn before_after_table(res: &PaperResults, before: &Before) -> Table {
             let name = format!("{} vs {}", c.a, c.b);
             let ours = compare(w, c).map_or(f64::NAN, |v| v * 100.0);
             let b = before.comparisons.get(&name).copied().unwrap_or(f64::NAN);
-            rows.push(vec![
-                Cell::Text(format!("WLTC, {name} at equal NOx")),
-                arrow(b, ours),
-                Cell::Text(String::new()),
-                Cell::Text(String::new()),
+            let mut row = vec![Cell::Text(format!("WLTC, {name} at equal NOx"))];
+            row.extend(arrow(b, ours));
+            row.extend([Cell::text(""), Cell::Missing, Cell::Missing]);
+            row.extend([Cell::text(""), Cell::Missing, Cell::Missing]);
+            row.extend([
                 Cell::Text(format!("{:.1}", paper * 100.0)),
+                Cell::Num(paper * 100.0, 1),
+                Cell::Missing,
+                Cell::Missing,
             ]);
+            rows.push(row);
         }
     }
     Table {
@@ -137,13 +166,17 @@ pub fn before_after_table(res: &PaperResults, before: &Before) -> Table {
             "Before ({}) → after (this report), in %; the WLTC rows give H2_a/H2_b − 1 in the first column",
             before.dir
         ),
-        columns: vec![
-            Column::new("cycle, arch", "cycle_arch", false),
-            Column::new("ΔH2_add %", "dh2_add_pct", false),
-            Column::new("ΔH2 %", "dh2_pct", false),
-            Column::new("f_x %", "f_x_pct", false),
-            Column::new("paper ΔH2_add / ΔH2 / f_x %", "paper_pct", false),
-        ],
+        columns: std::iter::once(Column::new("cycle, arch", "cycle_arch", false))
+            .chain(arrow_columns("ΔH2_add %", "dh2_add_pct"))
+            .chain(arrow_columns("ΔH2 %", "dh2_pct"))
+            .chain(arrow_columns("f_x %", "f_x_pct"))
+            .chain([
+                Column::new("paper ΔH2_add / ΔH2 / f_x %", "paper_pct", false).text_only(),
+                Column::new("paper ΔH2_add %", "paper_dh2_add_pct", true).csv_only(),
+                Column::new("paper ΔH2 %", "paper_dh2_pct", true).csv_only(),
+                Column::new("paper f_x %", "paper_f_x_pct", true).csv_only(),
+            ])
+            .collect(),
         rows,
     }
 }

@@ -71,17 +71,30 @@ fn one(params: &VehicleParams, settings: &Settings, path: &Path) -> Result<Evalu
     Ok((ok, failed))
 }
 
+/// The number of missions in a set's folder (what [`run_set`] evaluates).
+pub fn set_size(set: &MissionSet) -> Result<usize, PaperError> {
+    Ok(collect_inputs(std::slice::from_ref(&set.dir))?
+        .missions
+        .len())
+}
+
 /// Evaluates every mission of a set (in parallel); a mission or a hybrid
-/// that fails is recorded and the others go on.
+/// that fails is recorded and the others go on. `progress` is called with
+/// each mission's id once it is done.
 pub fn run_set(
     params: &VehicleParams,
     settings: &Settings,
     set: &MissionSet,
+    progress: &(dyn Fn(&str) + Sync),
 ) -> Result<SetRun, PaperError> {
     let inputs = collect_inputs(std::slice::from_ref(&set.dir))?.missions;
     let results: Vec<_> = inputs
         .par_iter()
-        .map(|m| (m.id.clone(), one(params, settings, &m.path)))
+        .map(|m| {
+            let r = one(params, settings, &m.path);
+            progress(&m.id);
+            (m.id.clone(), r)
+        })
         .collect();
     let mut run = SetRun {
         set: set.clone(),
@@ -126,16 +139,34 @@ impl SetRun {
     }
 }
 
-fn spread(s: &Summary) -> String {
+/// "median [p5, p95]" in % (Markdown and LaTeX), or missing without values.
+fn spread(s: &Summary) -> Cell {
     if s.n == 0 {
-        return "–".into();
+        return Cell::Missing;
     }
-    format!(
+    Cell::Text(format!(
         "{:.1} [{:.1}, {:.1}]",
         s.p50 * 100.0,
         s.p5 * 100.0,
         s.p95 * 100.0
-    )
+    ))
+}
+
+/// The median, p5 and p95 of a KPI as three CSV columns.
+fn spread_csv(s: &Summary) -> [Cell; 3] {
+    [s.p50, s.p5, s.p95].map(|x| Cell::Pct(x, false))
+}
+
+/// The column of "median [p5, p95]" (Markdown and LaTeX) and its three CSV
+/// columns `<key>_median`, `<key>_p5`, `<key>_p95`.
+fn spread_columns(title: &str, key: &str) -> [Column; 4] {
+    let part = |p: &str| Column::new(title, &format!("{key}_{p}"), true).csv_only();
+    [
+        Column::new(title, key, false).text_only(),
+        part("median"),
+        part("p5"),
+        part("p95"),
+    ]
 }
 
 /// The distribution table: one row per set and hybrid.
@@ -144,30 +175,34 @@ pub fn distribution_table(sets: &[SetRun]) -> Table {
     for s in sets {
         for arch in [Arch::Mixed, Arch::Series, Arch::Parallel] {
             let [a, d, f] = s.summaries(arch);
-            rows.push(vec![
+            let mut row = vec![
                 Cell::Text(s.set.label.clone()),
                 Cell::Text(arch.name().into()),
                 Cell::Int(a.n),
                 Cell::Pct(s.s_tri_share(arch), false),
-                Cell::Text(spread(&a)),
-                Cell::Text(spread(&d)),
-                Cell::Text(spread(&f)),
-            ]);
+            ];
+            for k in [&a, &d, &f] {
+                row.push(spread(k));
+                row.extend(spread_csv(k));
+            }
+            rows.push(row);
         }
     }
     Table {
         caption: "KPI distributions over sets of generated missions: median [5th, 95th \
                   percentile] in %"
             .into(),
-        columns: vec![
+        columns: [
             Column::new("set", "set", false),
             Column::new("arch", "arch", false),
             Column::new("missions", "missions", true),
             Column::new("S▲ reachable %", "s_tri_reachable_pct", true),
-            Column::new("ΔH2_add %", "dh2_add_pct_median_p5_p95", false),
-            Column::new("ΔH2 %", "dh2_pct_median_p5_p95", false),
-            Column::new("f_x %", "f_x_pct_median_p5_p95", false),
-        ],
+        ]
+        .into_iter()
+        .chain(spread_columns("ΔH2_add %", "dh2_add_pct"))
+        .chain(spread_columns("ΔH2 %", "dh2_pct"))
+        .chain(spread_columns("f_x %", "f_x_pct"))
+        .collect(),
         rows,
     }
 }

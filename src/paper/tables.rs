@@ -4,11 +4,6 @@ use super::*;
 use crate::report::tables::{Cell, Column, Table};
 use crate::vehicle::Arch;
 
-fn csv_only(mut c: Column) -> Column {
-    c.csv_only = true;
-    c
-}
-
 /// Table 5 for every hybrid on the four Table-5 cycles, with the paper's
 /// values (mixed only) alongside.
 pub fn table5(res: &PaperResults) -> Table {
@@ -23,7 +18,7 @@ pub fn table5(res: &PaperResults) -> Table {
                 .flatten();
             let p = |f: fn(&PaperTable5) -> f64, marked: bool| match paper {
                 Some(t) => Cell::Pct(f(&t), marked && !t.s_tri_reachable),
-                None => Cell::text("–"),
+                None => Cell::Missing,
             };
             rows.push(vec![
                 Cell::text(run.which.label()),
@@ -51,7 +46,7 @@ pub fn table5(res: &PaperResults) -> Table {
             Column::new("paper ΔH2_add %", "paper_dh2_add_pct", true),
             Column::new("paper ΔH2 %", "paper_dh2_pct", true),
             Column::new("paper f_x %", "paper_f_x_pct", true),
-            csv_only(Column::new("S▲ reachable", "s_tri_reachable", false)),
+            Column::new("S▲ reachable", "s_tri_reachable", false).csv_only(),
         ],
         rows,
     }
@@ -83,11 +78,15 @@ pub fn equal_nox_table(res: &PaperResults) -> Table {
                         .join("; ")
                 })
                 .unwrap_or_default();
+            let diff_pp = (ours - paper) * 100.0;
             vec![
                 Cell::text(format!("{} vs {}", c.a, c.b)),
                 Cell::Pct(ours, false),
                 Cell::Pct(paper, false),
-                Cell::text(format!("{:+.1}", (ours - paper) * 100.0)),
+                match diff_pp.is_finite() {
+                    true => Cell::text(format!("{diff_pp:+.1}")),
+                    false => Cell::Missing,
+                },
                 Cell::text(note),
             ]
         })
@@ -115,19 +114,19 @@ pub fn cycles_table(res: &PaperResults) -> Table {
         .map(|run| {
             let f = &run.features;
             let sav = |a: Arch| {
-                run.arch(a).map_or(Cell::text("–"), |r| {
+                run.arch(a).map_or(Cell::Missing, |r| {
                     Cell::Pct(r.kpis.equal_nox_h2_saving, false)
                 })
             };
             vec![
                 Cell::text(run.which.label()),
                 Cell::text(&run.name),
-                Cell::text(format!("{:.0}", f.duration_s)),
-                Cell::text(format!("{:.1}", f.distance_m / 1e3)),
-                Cell::text(format!("{:.1}", f.mean_speed_kmh)),
-                Cell::text(format!("{:.1}", f.elevation_gain_per_km)),
-                Cell::text(format!("{:.2}", run.base.h2_kg_per_100km)),
-                Cell::text(format!("{:.1}", run.base.nox_mg_per_km)),
+                Cell::Num(f.duration_s, 0),
+                Cell::Num(f.distance_m / 1e3, 1),
+                Cell::Num(f.mean_speed_kmh, 1),
+                Cell::Num(f.elevation_gain_per_km, 1),
+                Cell::Num(run.base.h2_kg_per_100km, 2),
+                Cell::Num(run.base.nox_mg_per_km, 1),
                 sav(Arch::Mixed),
                 sav(Arch::Series),
                 sav(Arch::Parallel),

@@ -91,6 +91,7 @@ pub(super) fn convert(
         dropped_unfinished: extract(d, "dropped_unfinished")?,
         dropped_hard_braking: extract(d, "dropped_hard_braking")?,
         simulated_s: extract(d, "simulated_s")?,
+        runs: extract(d, "runs")?,
         metadata: extract(d, "metadata")?,
         missions,
     })

@@ -5,6 +5,7 @@ use h2hev::cycle::Cycle;
 use std::path::Path;
 
 /// The `h2hev` binary of this build.
+#[allow(dead_code)] // not every test crate uses it
 pub fn h2hev() -> Command {
     Command::cargo_bin("h2hev").expect("the binary is built")
 }
@@ -109,4 +110,22 @@ pub fn study(inputs: &[&Path], out: &Path, extra: &[&str]) -> assert_cmd::assert
 #[allow(dead_code)] // not every test crate uses it
 pub fn read(p: &Path) -> String {
     std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+/// Runs the binary with `args` in `dir` under util-linux `script`, so that its
+/// standard streams are a terminal; returns what the terminal showed.
+#[allow(dead_code)] // not every test crate uses it
+pub fn on_a_terminal(dir: &Path, args: &[&str]) -> String {
+    let line = std::iter::once(env!("CARGO_BIN_EXE_h2hev"))
+        .chain(args.iter().copied())
+        .map(|a| format!("'{a}'"))
+        .collect::<Vec<_>>()
+        .join(" ");
+    let out = std::process::Command::new("script")
+        .args(["-qec", &line, "/dev/null"])
+        .current_dir(dir)
+        .output()
+        .expect("this test needs `script` (util-linux) to make a pseudo-terminal");
+    assert!(out.status.success(), "{line}: {}", out.status);
+    String::from_utf8_lossy(&out.stdout).into_owned()
 }

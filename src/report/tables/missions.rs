@@ -6,8 +6,8 @@ use crate::study::TableRow;
 /// The per-mission KPI table; a value that is absent or not finite is an
 /// empty cell in CSV and "-" otherwise.
 pub fn kpi_table(rows: &[TableRow]) -> Table {
-    let mut reach = Column::with_tex("S▲ reachable", "S reachable", "s_tri_reachable", false);
-    reach.csv_only = true;
+    let reach =
+        Column::with_tex("S▲ reachable", "S reachable", "s_tri_reachable", false).csv_only();
     Table {
         caption:
             "KPIs per mission in %; ■: S▲ (NOx = 0.1·NOx₀) is unreachable and S■ stands in for it"

@@ -25,12 +25,14 @@ pub mod render;
 pub mod stats;
 #[cfg(test)]
 mod testutil;
+pub mod tex;
 
 pub use json::{json_report, TableReport};
 pub use merge::{merge_results, Merged, TableError};
 pub use missions::kpi_table;
 pub use notes::{coverage, unused_notes, Coverage};
-pub use render::{pct, Cell, Column, Format, Table};
+pub use render::{pct, Cell, Column, Format, Shown, Table};
 pub use stats::{
     counts, group_stats, percentile, stats_table, summarize, Counts, GroupStats, KpiStats, Summary,
 };
+pub use tex::tex_escape;

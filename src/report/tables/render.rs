@@ -1,5 +1,6 @@
 //! A table as text: Markdown, CSV or LaTeX.
 
+use super::tex::tex_escape;
 use std::fmt::Write as _;
 use std::str::FromStr;
 
@@ -37,6 +38,11 @@ pub enum Cell {
     Int(usize),
     /// A fraction shown in percent with one decimal; `true` marks "■".
     Pct(f64, bool),
+    /// A number with this many decimals; missing when not finite.
+    Num(f64, usize),
+    /// No value: an empty cell in CSV (so that CSV readers see a missing
+    /// number), "–" in Markdown, "--" in LaTeX.
+    Missing,
 }
 
 impl Cell {
@@ -46,7 +52,19 @@ impl Cell {
     }
 }
 
-/// One column: its headers per format, and whether only CSV shows it.
+/// In which formats a column is shown.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Shown {
+    /// Markdown, LaTeX and CSV.
+    Everywhere,
+    /// CSV only (e.g. a flag that the other formats show as a mark).
+    CsvOnly,
+    /// Markdown and LaTeX only (e.g. values combined into one cell that CSV
+    /// gives in columns of their own).
+    TextOnly,
+}
+
+/// One column: its headers per format, and where it is shown.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Column {
     /// Markdown header.
@@ -55,26 +73,50 @@ pub struct Column {
     pub tex: String,
     /// CSV header.
     pub csv: String,
-    /// Shown in CSV only (e.g. a flag that the other formats show as a mark).
-    pub csv_only: bool,
+    /// The formats that show the column.
+    pub shown: Shown,
     /// Right-aligned (numbers).
     pub numeric: bool,
 }
 
 impl Column {
-    /// A column headed `md` in Markdown and LaTeX and `csv` in CSV.
+    /// A column headed `md` in Markdown (and, escaped, in LaTeX) and `csv` in CSV.
     pub fn new(md: &str, csv: &str, numeric: bool) -> Self {
-        Self::with_tex(md, md, csv, numeric)
+        Self::with_tex(md, &tex_escape(md), csv, numeric)
     }
 
-    /// A column with its own LaTeX heading.
+    /// A column with its own LaTeX heading (LaTeX source, ASCII).
     pub fn with_tex(md: &str, tex: &str, csv: &str, numeric: bool) -> Self {
         Self {
             md: md.into(),
             tex: tex.into(),
             csv: csv.into(),
-            csv_only: false,
+            shown: Shown::Everywhere,
             numeric,
+        }
+    }
+
+    /// The column, shown in CSV only.
+    pub fn csv_only(self) -> Self {
+        Self {
+            shown: Shown::CsvOnly,
+            ..self
+        }
+    }
+
+    /// The column, shown in Markdown and LaTeX only.
+    pub fn text_only(self) -> Self {
+        Self {
+            shown: Shown::TextOnly,
+            ..self
+        }
+    }
+
+    fn is_shown(&self, f: Format) -> bool {
+        match self.shown {
+            Shown::Everywhere => true,
+            Shown::CsvOnly => f == Format::Csv,
+            Shown::TextOnly => f != Format::Csv,
         }
     }
 }
@@ -103,23 +145,6 @@ pub fn pct(x: f64) -> String {
     }
 }
 
-fn tex_escape(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '\\' => out.push_str("\\textbackslash{}"),
-            '&' | '%' | '$' | '#' | '_' | '{' | '}' => {
-                out.push('\\');
-                out.push(c);
-            }
-            '~' => out.push_str("\\textasciitilde{}"),
-            '^' => out.push_str("\\textasciicircum{}"),
-            _ => out.push(c),
-        }
-    }
-    out
-}
-
 fn csv_field(s: &str) -> String {
     if s.contains([',', '"', '\n', '\r']) {
         format!("\"{}\"", s.replace('"', "\"\""))
@@ -137,6 +162,12 @@ impl Cell {
                 Format::Markdown => s.replace('|', "\\|"),
             },
             Cell::Int(n) => n.to_string(),
+            Cell::Num(x, decimals) if x.is_finite() => format!("{x:.decimals$}"),
+            Cell::Num(..) | Cell::Missing => match f {
+                Format::Csv => String::new(),
+                Format::Markdown => "–".into(),
+                Format::Tex => "--".into(),
+            },
             Cell::Pct(x, _) if !x.is_finite() && f == Format::Csv => String::new(),
             Cell::Pct(x, _) if !x.is_finite() => pct(*x),
             Cell::Pct(x, mark) => {
@@ -155,7 +186,7 @@ impl Table {
     /// The table as text in format `f` (ends with a newline).
     pub fn render(&self, f: Format) -> String {
         let shown: Vec<usize> = (0..self.columns.len())
-            .filter(|&i| f == Format::Csv || !self.columns[i].csv_only)
+            .filter(|&i| self.columns[i].is_shown(f))
             .collect();
         let cells: Vec<Vec<String>> = self
             .rows
@@ -221,7 +252,8 @@ impl Table {
                     .collect();
                 let head: Vec<String> =
                     shown.iter().map(|&i| self.columns[i].tex.clone()).collect();
-                let _ = writeln!(out, "% {}", self.caption);
+                let _ = writeln!(out, "% {}", tex_escape(&self.caption));
+                let _ = writeln!(out, "% needs \\usepackage{{booktabs,amssymb}}");
                 let _ = writeln!(out, "\\begin{{tabular}}{{{spec}}}\n\\toprule");
                 let _ = writeln!(out, "{} \\\\\n\\midrule", head.join(" & "));
                 for r in &cells {
@@ -254,8 +286,7 @@ mod tests {
     }
 
     #[test]
-    fn tex_escapes_specials_and_pct_avoids_negative_zero() {
-        assert_eq!(tex_escape("a_b&c%"), "a\\_b\\&c\\%");
+    fn pct_avoids_negative_zero() {
         assert_eq!(pct(-0.0001), "0.0");
         assert_eq!(pct(f64::NAN), "-");
     }

@@ -237,11 +237,7 @@ pub fn group_stats(m: &Merged) -> Vec<GroupStats> {
 /// used, and in CSV also why the others are not.
 pub fn stats_table(stats: &[GroupStats]) -> Table {
     let num = |md: &str, tex: &str, csv: &str| Column::with_tex(md, tex, csv, true);
-    let csv_only = |csv: &str| {
-        let mut c = num(csv, csv, csv);
-        c.csv_only = true;
-        c
-    };
+    let csv_only = |csv: &str| num(csv, csv, csv).csv_only();
     let columns = vec![
         Column::with_tex("family", "family", "family", false),
         Column::with_tex("arch", "arch", "arch", false),
