@@ -75,15 +75,71 @@ fn paper_writes_the_report_with_table5_rows_and_plots() {
     assert_eq!(conv.lines().count(), 1 + 4 + 3, "{conv}");
     let dist = std::fs::read_to_string(out.join("distributions.csv")).unwrap();
     assert!(dist.contains("urban missions (Monaco),mixed,29,"), "{dist}");
-    let ba = std::fs::read_to_string(out.join("before_after.csv")).unwrap();
     assert!(
-        ba.contains("9.9 → "),
-        "the landed urban ΔH2_add 9.9 % is missing: {ba}"
+        readme.contains("9.9 → "),
+        "the landed urban ΔH2_add 9.9 % is missing from README.md"
     );
+    let ba = csv_rows(&out.join("before_after.csv"));
+    let urban = ba.iter().find(|r| r["cycle_arch"] == "urban cycle, mixed").unwrap();
+    assert_eq!(urban["dh2_add_pct_before"], "9.9", "{urban:?}");
+    assert_eq!(urban["paper_dh2_pct"], "61.2", "{urban:?}");
+    let series = ba.iter().find(|r| r["cycle_arch"] == "urban cycle, series").unwrap();
+    assert_eq!(series["paper_dh2_pct"], "", "no paper value: an empty cell");
+    let t5 = csv_rows(&out.join("table5.csv"));
+    let t5_series = t5.iter().find(|r| r["arch"] == "series").unwrap();
+    assert_eq!(t5_series["paper_f_x_pct"], "", "{t5_series:?}");
+    for name in [
+        "table5.csv",
+        "equal_nox_wltc.csv",
+        "cycles.csv",
+        "conventions.csv",
+        "distributions.csv",
+        "before_after.csv",
+    ] {
+        numbers_or_empty(&out.join(name));
+    }
     assert!(
         readme.contains("values lie within ±30 %"),
         "no acceptance check"
     );
+}
+
+/// The rows of a CSV file as column -> cell.
+fn csv_rows(path: &std::path::Path) -> Vec<std::collections::HashMap<String, String>> {
+    let mut rdr = csv::Reader::from_path(path).unwrap();
+    let head = rdr.headers().unwrap().clone();
+    rdr.records()
+        .map(|r| {
+            let r = r.unwrap();
+            head.iter().map(String::from).zip(r.iter().map(String::from)).collect()
+        })
+        .collect()
+}
+
+/// Every cell of a report CSV outside its text columns is a number or empty,
+/// so that CSV readers (pandas) see numbers and missing values.
+fn numbers_or_empty(path: &std::path::Path) {
+    const TEXT: [&str; 8] = [
+        "cycle",
+        "arch",
+        "comparison",
+        "note",
+        "set",
+        "file",
+        "cycle_arch",
+        "s_tri_reachable",
+    ];
+    let rows = csv_rows(path);
+    assert!(!rows.is_empty(), "{}", path.display());
+    for row in &rows {
+        for (col, cell) in row.iter().filter(|(c, _)| !TEXT.contains(&c.as_str())) {
+            assert!(
+                cell.is_empty() || cell.parse::<f64>().is_ok_and(f64::is_finite),
+                "{}: column {col} holds `{cell}`, neither a number nor empty",
+                path.display()
+            );
+        }
+    }
 }
 
 #[test]

@@ -174,7 +174,7 @@ impl Cell {
                 let v = pct(*x);
                 match (f, mark) {
                     (Format::Markdown, true) => format!("{v}■"),
-                    (Format::Tex, true) => format!("{v}\\(^\\blacksquare\\)"),
+                    (Format::Tex, true) => format!("{v}$^\\blacksquare$"),
                     _ => v,
                 }
             }
@@ -283,6 +283,33 @@ mod tests {
             "no mark on a missing value"
         );
         assert!(t.render(Format::Tex).contains("- & 50.0"));
+    }
+
+    #[test]
+    fn missing_values_are_empty_in_csv_and_combined_cells_are_split() {
+        let t = Table {
+            caption: "c".into(),
+            columns: vec![
+                Column::new("x", "x", true),
+                Column::new("spread", "spread", false).text_only(),
+                Column::new("lo", "lo", true).csv_only(),
+                Column::new("hi", "hi", true).csv_only(),
+            ],
+            rows: vec![
+                vec![
+                    Cell::Num(1.26, 1),
+                    Cell::text("1 [0, 2]"),
+                    Cell::Num(0.0, 0),
+                    Cell::Num(2.0, 0),
+                ],
+                vec![Cell::Missing, Cell::Missing, Cell::Num(f64::NAN, 1), Cell::Missing],
+            ],
+        };
+        assert_eq!(t.render(Format::Csv), "x,lo,hi\n1.3,0,2\n,,\n");
+        let md = t.render(Format::Markdown);
+        assert!(md.contains("| 1.3 | 1 [0, 2] |"), "{md}");
+        assert!(md.contains("|   – | –        |"), "{md}");
+        assert!(t.render(Format::Tex).contains("-- & --"));
     }
 
     #[test]
