@@ -45,6 +45,7 @@ pub enum NetworkCommand {
     /// Build a SUMO network with elevation from an OSM extract and DEM tiles
     /// (netconvert; tunnels and bridges interpolated, heights smoothed and
     /// grade-limited as for the committed networks; needs the `sumo` feature).
+    #[command(after_help = super::examples::NETWORK_BUILD)]
     Build(NetworkBuildArgs),
 }
 

@@ -9,6 +9,7 @@ mod mission;
 mod network;
 mod paper;
 mod plot;
+mod progress;
 mod simulate;
 mod study;
 mod table;
