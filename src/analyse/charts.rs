@@ -8,7 +8,7 @@ use super::regression::{fit, pearson};
 use super::stats::{KpiStats, Regression, POOLED};
 use super::studies::Study;
 use super::AnalyseError;
-use crate::report::figure::{write_svg_and_png, Figure};
+use crate::report::figure::{write_figure, Figure};
 use crate::study::KpiColumn;
 use crate::vehicle::Arch;
 use std::path::Path;
@@ -87,7 +87,7 @@ fn emit(
     figure: &impl Figure,
     written: &mut Vec<String>,
 ) -> Result<(), AnalyseError> {
-    write_svg_and_png(&dir.join(name), figure)?;
+    write_figure(&dir.join(name), figure)?;
     written.push(format!("{FIGURES}/{name}.svg"));
     written.push(format!("{FIGURES}/{name}.png"));
     Ok(())
@@ -162,7 +162,7 @@ fn kpi_vs_feature(studies: &[Study], arch: Arch, kpi: KpiColumn, feature: Featur
                 .map(|f| (f.intercept, f.coefs[0].raw));
             ScatterGroup {
                 label: s.label.clone(),
-                color: i,
+                color: super::figures::city_color(i),
                 r: pearson(&x, &y),
                 points: x.into_iter().zip(y).collect(),
                 line,

@@ -1,21 +1,25 @@
 //! The figures of the analysis, each written as SVG and PNG
-//! ([`write_svg_and_png`]) with the house chart of [`crate::report::plots`]:
+//! ([`crate::report::figure::write_figure`]) with the house axes of
+//! [`crate::report::axes`] and the legend of [`crate::report::style`]:
 //!
 //! - the distribution of a KPI per city and architecture (box: quartiles,
 //!   line: median, whiskers: p5 and p95, ◆: mean, dots: the missions);
-//! - a KPI against a feature, one colour per city, with the least-squares
-//!   line of each city and Pearson's r in the legend;
+//! - a KPI against a feature, one colour per city (or architecture), with
+//!   the least-squares line of each and Pearson's r in the legend;
 //! - the cloud of every mission's normalised front with the median front
 //!   and its quartile band ([`super::fronts`]).
 
 use super::fronts::MedianFront;
-use crate::report::figure::Figure;
-use crate::report::plots::{
-    draw_legend, fmt_tick, front_axes, house_chart, house_mesh, lin_range, DrawResult,
+use crate::report::axes::{
+    fmt_tick, front_axes, house_chart, house_mesh, lin_range, log_range, titled,
 };
+use crate::report::figure::{split_legend, Figure, PrintSize, COLUMN_IN};
+use crate::report::plots::DrawResult;
+use crate::report::style::{text, Legend, Line, Marker, Shape, Swatch, TEXT_PT};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::full_palette;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// Colour of the i-th city.
 pub fn city_color(i: usize) -> RGBColor {
@@ -57,20 +61,51 @@ fn jitter(i: usize) -> f64 {
     (i as f64 * 0.618_033_988_749_895).fract() - 0.5
 }
 
+fn mean_marker() -> Marker {
+    Marker::filled(Shape::Diamond, 4.5, WHITE)
+}
+
+impl KpiBoxes {
+    fn legend() -> Legend {
+        let mut l = Legend::default();
+        let k = BLACK.to_rgba();
+        l.add(Swatch::Bar(k.mix(0.18)), "box: p25–p75");
+        l.add(Swatch::Line(Line::solid(BLACK, 1.4)), "median");
+        l.add(Swatch::Line(Line::solid(BLACK, 0.7)), "whiskers: p5–p95");
+        l.add(Swatch::Marker(mean_marker()), "mean");
+        let dot = Marker::filled(Shape::Circle, 1.8, BLACK.mix(0.35));
+        l.add(
+            Swatch::Marker(Marker {
+                stroke: dot.fill.unwrap_or(k),
+                ..dot
+            }),
+            "missions",
+        );
+        l
+    }
+}
+
 impl Figure for KpiBoxes {
+    fn print_size(&self) -> PrintSize {
+        PrintSize::with_legend(COLUMN_IN, 2.6, &Self::legend())
+    }
+
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
     where
         DB::ErrorType: 'static,
     {
+        let legend = Self::legend();
+        let (top, key) = split_legend(root, &legend);
+        let area = titled(&top, &self.title)?;
         let k = self.groups.len();
         let values = self.groups.iter().flat_map(|g| g.values.iter().copied());
         let (y0, y1) = lin_range(values, &[], 0.06);
-        // Headroom for the legend; at least 2.5 slots wide, so one box is not a slab.
-        let y1 = y1 + 0.18 * (y1 - y0);
+        // Room for the counts; at least 2.5 slots wide, so one box is not a slab.
+        let y1 = y1 + 0.08 * (y1 - y0);
         let half = (k as f64).max(2.5) / 2.0;
         let centre = (k as f64 - 1.0) / 2.0;
         let x = (centre - half)..(centre + half);
-        let mut chart = house_chart(root, (&self.title, 24), 75, x, y0..y1)?;
+        let mut chart = house_chart(&area, 4.6 * TEXT_PT, x, y0..y1)?;
         let labels: Vec<String> = self.groups.iter().map(|g| g.label.clone()).collect();
         let name = move |v: &f64| {
             let i = v.round();
@@ -91,66 +126,60 @@ impl Figure for KpiBoxes {
             0.12,
         )
         .draw()?;
+        let plot = chart.plotting_area();
+        let count = text(TEXT_PT).pos(Pos::new(HPos::Center, VPos::Top));
         for (i, g) in self.groups.iter().enumerate() {
             let c = city_color(g.color);
             let xc = i as f64;
             let [p5, p25, p50, p75, p95, mean] = g.stats;
             let w = 0.28;
-            chart.draw_series(g.values.iter().enumerate().map(|(j, v)| {
-                Circle::new((xc + 0.9 * w * jitter(j), *v), 2, c.mix(0.35).filled())
-            }))?;
-            chart.draw_series([
-                Rectangle::new([(xc - w, p25), (xc + w, p75)], c.mix(0.18).filled()),
-                Rectangle::new([(xc - w, p25), (xc + w, p75)], c.stroke_width(2)),
-            ])?;
-            let seg = |a: (f64, f64), b: (f64, f64), width| {
-                PathElement::new(vec![a, b], c.stroke_width(width))
+            let dot = Marker::filled(Shape::Circle, 1.8, c.mix(0.35));
+            let dot = Marker {
+                stroke: c.mix(0.35),
+                ..dot
             };
-            chart.draw_series([
-                seg((xc - w, p50), (xc + w, p50), 3),
-                seg((xc, p75), (xc, p95), 2),
-                seg((xc, p25), (xc, p5), 2),
-                seg((xc - w / 2.0, p95), (xc + w / 2.0, p95), 2),
-                seg((xc - w / 2.0, p5), (xc + w / 2.0, p5), 2),
-            ])?;
-            chart.draw_series([EmptyElement::at((xc, mean))
-                + Polygon::new(vec![(0, -7), (7, 0), (0, 7), (-7, 0)], WHITE.filled())
-                + PathElement::new(
-                    vec![(0, -7), (7, 0), (0, 7), (-7, 0), (0, -7)],
-                    BLACK.stroke_width(2),
-                )])?;
+            for (j, v) in g.values.iter().enumerate() {
+                dot.draw(plot, (xc + 0.9 * w * jitter(j), *v), (0, 0))?;
+            }
+            plot.draw(&Rectangle::new(
+                [(xc - w, p25), (xc + w, p75)],
+                c.mix(0.18).filled(),
+            ))?;
+            let edge = Line::solid(c, 0.8);
+            edge.draw(
+                plot,
+                vec![
+                    (xc - w, p25),
+                    (xc + w, p25),
+                    (xc + w, p75),
+                    (xc - w, p75),
+                    (xc - w, p25),
+                ],
+            )?;
+            Line::solid(c, 1.4).draw(plot, vec![(xc - w, p50), (xc + w, p50)])?;
+            let whisker = Line::solid(c, 0.7);
+            for (a, b) in [(p75, p95), (p25, p5)] {
+                whisker.draw(plot, vec![(xc, a), (xc, b)])?;
+                whisker.draw(plot, vec![(xc - w / 2.0, b), (xc + w / 2.0, b)])?;
+            }
+            mean_marker().draw(plot, (xc, mean), (0, 0))?;
+            plot.draw(&Text::new(
+                format!("n = {}", g.values.len()),
+                (xc, y1),
+                count.clone(),
+            ))?;
         }
-        let k = BLACK;
-        chart
-            .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
-            .label("box: p25–p75, line: median, whiskers: p5–p95")
-            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 18, y + 5)], k.stroke_width(2)));
-        chart
-            .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
-            .label("mean; dots: missions")
-            .legend(move |(x, y)| {
-                PathElement::new(
-                    vec![
-                        (x + 9, y - 6),
-                        (x + 15, y),
-                        (x + 9, y + 6),
-                        (x + 3, y),
-                        (x + 9, y - 6),
-                    ],
-                    k.stroke_width(2),
-                )
-            });
-        draw_legend(&mut chart, 0.85)?;
+        legend.draw(&key)?;
         Ok(())
     }
 }
 
-/// The points of one city in [`KpiVsFeature`] and its least-squares line.
+/// The points of one group in [`KpiVsFeature`] and its least-squares line.
 pub struct ScatterGroup {
-    /// City label.
+    /// Group label (a city, an architecture).
     pub label: String,
-    /// Colour index.
-    pub color: usize,
+    /// Colour.
+    pub color: RGBColor,
     /// (feature, KPI %) points.
     pub points: Vec<(f64, f64)>,
     /// Intercept and slope of the line, when fitted.
@@ -159,7 +188,9 @@ pub struct ScatterGroup {
     pub r: f64,
 }
 
-/// A KPI against one feature.
+/// A KPI against one feature: the points of each group and its
+/// least-squares line, Pearson's r in the legend; the y axis spans the
+/// values only.
 pub struct KpiVsFeature {
     /// Title.
     pub title: String,
@@ -167,21 +198,55 @@ pub struct KpiVsFeature {
     pub x_label: String,
     /// y axis label.
     pub y_label: String,
-    /// One group per city.
+    /// The groups.
     pub groups: Vec<ScatterGroup>,
 }
 
+fn trend_line(c: RGBColor) -> Line {
+    Line::solid(c, 1.4)
+}
+
+fn scatter_dot(c: RGBColor) -> Marker {
+    Marker {
+        stroke: c.mix(0.55),
+        ..Marker::filled(Shape::Circle, 2.6, c.mix(0.55))
+    }
+}
+
+impl KpiVsFeature {
+    fn legend(&self) -> Legend {
+        let mut l = Legend::default();
+        for g in &self.groups {
+            let text = format!("{}: r = {:.2} (n = {})", g.label, g.r, g.points.len());
+            l.add(
+                Swatch::LineMarker(trend_line(g.color), scatter_dot(g.color)),
+                text,
+            );
+        }
+        l.add(
+            Swatch::Line(trend_line(BLACK)),
+            "line: least squares of each group",
+        );
+        l
+    }
+}
+
 impl Figure for KpiVsFeature {
+    fn print_size(&self) -> PrintSize {
+        PrintSize::with_legend(COLUMN_IN, 2.6, &self.legend())
+    }
+
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
     where
         DB::ErrorType: 'static,
     {
+        let legend = self.legend();
+        let (top, key) = split_legend(root, &legend);
+        let area = titled(&top, &self.title)?;
         let pts = || self.groups.iter().flat_map(|g| g.points.iter());
         let (x0, x1) = lin_range(pts().map(|p| p.0), &[], 0.04);
         let (y0, y1) = lin_range(pts().map(|p| p.1), &[], 0.08);
-        // Headroom for the legend: one entry per city and the line's.
-        let y1 = y1 + 0.08 * (y1 - y0) * (self.groups.len() + 1) as f64;
-        let mut chart = house_chart(root, (&self.title, 24), 75, x0..x1, y0..y1)?;
+        let mut chart = house_chart(&area, 4.6 * TEXT_PT, x0..x1, y0..y1)?;
         house_mesh(
             chart
                 .configure_mesh()
@@ -192,40 +257,25 @@ impl Figure for KpiVsFeature {
             0.12,
         )
         .draw()?;
+        let plot = chart.plotting_area();
         for g in &self.groups {
-            let c = city_color(g.color);
-            chart
-                .draw_series(
-                    g.points
-                        .iter()
-                        .map(|&p| Circle::new(p, 4, c.mix(0.55).filled())),
-                )?
-                .label(format!(
-                    "{}: r = {:.2} (n = {})",
-                    g.label,
-                    g.r,
-                    g.points.len()
-                ))
-                .legend(move |(x, y)| Circle::new((x + 9, y), 5, c.filled()));
-            if let Some((a, b)) = g.line {
-                let (lo, hi) = g
-                    .points
-                    .iter()
-                    .fold((f64::INFINITY, f64::NEG_INFINITY), |m, p| {
-                        (m.0.min(p.0), m.1.max(p.0))
-                    });
-                chart.draw_series(LineSeries::new(
-                    [(lo, a + b * lo), (hi, a + b * hi)],
-                    c.stroke_width(3),
-                ))?;
+            for &p in &g.points {
+                scatter_dot(g.color).draw(plot, p, (0, 0))?;
             }
         }
-        let k = BLACK;
-        chart
-            .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
-            .label("line: least squares of each city")
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], k.stroke_width(3)));
-        draw_legend(&mut chart, 0.85)?;
+        for g in &self.groups {
+            let Some((a, b)) = g.line else { continue };
+            let (lo, hi) = g
+                .points
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |m, p| {
+                    (m.0.min(p.0), m.1.max(p.0))
+                });
+            let ends = vec![(lo, a + b * lo), (hi, a + b * hi)];
+            Line::solid(WHITE, 2.4).draw(plot, ends.clone())?;
+            trend_line(g.color).draw(plot, ends)?;
+        }
+        legend.draw(&key)?;
         Ok(())
     }
 }
@@ -250,32 +300,67 @@ pub struct FrontCloud {
     pub median: MedianFront,
 }
 
+fn median_line() -> Line {
+    Line::solid(BLACK, 1.6)
+}
+
+fn target_line() -> Line {
+    Line::dashed(BLACK.mix(0.55), 0.8, (2.5, 1.5))
+}
+
+impl FrontCloud {
+    fn legend(&self) -> Legend {
+        let mut l = Legend::default();
+        for c in &self.cities {
+            let line = Line::solid(city_color(c.color), 0.8);
+            l.add(
+                Swatch::Line(line),
+                format!("{}: {} fronts", c.label, c.fronts.len()),
+            );
+        }
+        l.add(
+            Swatch::Bar(BLACK.mix(0.15)),
+            "p25–p75 of H2/H2₀ at each NOx",
+        );
+        l.add(
+            Swatch::Line(median_line()),
+            "median front (≥ 50 % of fronts reach)",
+        );
+        l.add(Swatch::Line(target_line()), "NOx = 0.1·NOx₀ (S▲ target)");
+        l.add(
+            Swatch::Marker(Marker::hollow(Shape::Cross, 6.0, BLACK)),
+            "base vehicle (1, 1)",
+        );
+        l
+    }
+}
+
 impl Figure for FrontCloud {
+    fn print_size(&self) -> PrintSize {
+        PrintSize::with_legend(COLUMN_IN, 2.75, &self.legend())
+    }
+
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
     where
         DB::ErrorType: 'static,
     {
-        let all = self
-            .cities
-            .iter()
-            .flat_map(|c| c.fronts.iter().flatten().copied());
-        let (mut chart, (y0, y1)) = front_axes(root, (&self.title, 22), all, 0.04)?;
-        for CityFronts {
-            label,
-            color,
-            fronts,
-        } in &self.cities
-        {
+        let legend = self.legend();
+        let (top, key) = split_legend(root, &legend);
+        let area = titled(&top, &self.title)?;
+        let all = || {
+            self.cities
+                .iter()
+                .flat_map(|c| c.fronts.iter().flatten().copied())
+        };
+        let x = log_range(all().map(|p| p.0), &[0.1, 1.0], 1.3);
+        let (y0, y1) = lin_range(all().map(|p| p.1), &[1.0], 0.04);
+        let chart = front_axes(&area, x, (y0, y1))?;
+        let plot = chart.plotting_area();
+        for CityFronts { color, fronts, .. } in &self.cities {
             let c = city_color(*color);
             let alpha = (10.0 / fronts.len().max(1) as f64).clamp(0.12, 0.5);
-            for (i, f) in fronts.iter().enumerate() {
-                let s = chart.draw_series(LineSeries::new(f.iter().copied(), c.mix(alpha)))?;
-                if i == 0 {
-                    s.label(format!("{label}: {} fronts", fronts.len()))
-                        .legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 22, y)], c.stroke_width(2))
-                        });
-                }
+            for f in fronts {
+                Line::solid(c.mix(alpha), 0.5).draw(plot, f.clone())?;
             }
         }
         let m = &self.median;
@@ -285,34 +370,14 @@ impl Figure for FrontCloud {
                 .map(|(x, y)| (*x, *y))
                 .chain(m.x.iter().zip(&m.p75).rev().map(|(x, y)| (*x, *y)))
                 .collect();
-        let k = BLACK;
-        chart
-            .draw_series([Polygon::new(band, k.mix(0.15).filled())])?
-            .label("quartiles p25–p75 of H2/H2₀ at each NOx")
-            .legend(move |(x, y)| {
-                Rectangle::new([(x, y - 5), (x + 22, y + 5)], k.mix(0.15).filled())
-            });
-        chart
-            .draw_series(LineSeries::new(
-                m.x.iter().copied().zip(m.p50.iter().copied()),
-                k.stroke_width(3),
-            ))?
-            .label("median front (where ≥ 50 % of fronts reach)")
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], k.stroke_width(3)));
-        chart
-            .draw_series(DashedLineSeries::new(
-                vec![(0.1, y0), (0.1, y1)],
-                6,
-                4,
-                k.mix(0.5).stroke_width(1),
-            ))?
-            .label("NOx = 0.1·NOx₀ (S▲ target)")
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], k.mix(0.5)));
-        chart
-            .draw_series([Cross::new((1.0, 1.0), 9, k.stroke_width(3))])?
-            .label("base vehicle (1, 1)")
-            .legend(move |(x, y)| Cross::new((x + 11, y), 6, k.stroke_width(3)));
-        draw_legend(&mut chart, 0.9)?;
+        plot.draw(&Polygon::new(band, BLACK.mix(0.15).filled()))?;
+        median_line().draw(
+            plot,
+            m.x.iter().copied().zip(m.p50.iter().copied()).collect(),
+        )?;
+        target_line().draw(plot, vec![(0.1, y0), (0.1, y1)])?;
+        Marker::hollow(Shape::Cross, 6.0, BLACK).draw(plot, (1.0, 1.0), (0, 0))?;
+        legend.draw(&key)?;
         Ok(())
     }
 }

@@ -6,7 +6,9 @@ use anyhow::{Context, Result};
 use h2hev::evaluate::{evaluate_arch, ArchResult, Settings};
 use h2hev::kpi::Kpis;
 use h2hev::mission::Mission;
-use h2hev::report::plots::{tradeoff_svg, FrontSeries};
+use h2hev::report::figure::write_figure;
+use h2hev::report::plots::FrontSeries;
+use h2hev::report::tradeoff::Tradeoff;
 use h2hev::simulate::{simulate_base, Simulation};
 use h2hev::study::front_file_name;
 use h2hev::trajectory::Trajectory;
@@ -174,12 +176,8 @@ pub fn run(a: FrontArgs) -> Result<ExitCode> {
             .iter()
             .map(|(r, _)| FrontSeries::from_front(r.arch, &r.front, base.h2_g, base.nox_g))
             .collect();
-        let p = dir.join(format!("{}_tradeoff.svg", mission.name));
-        tradeoff_svg(
-            &p,
-            &format!("H2–NOx trade-off on {}", mission.name),
-            &series,
-        )?;
+        let fig = Tradeoff::new(format!("H2–NOx trade-off on {}", mission.name), series)?;
+        write_figure(&dir.join(format!("{}_tradeoff", mission.name)), &fig)?;
         let p = dir.join(format!("{}_fronts.json", mission.name));
         let tagged: Vec<_> = json.iter().map(super::Versioned::new).collect();
         std::fs::write(&p, serde_json::to_string_pretty(&tagged)?)

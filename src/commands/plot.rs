@@ -4,9 +4,14 @@ use super::table::merged_rows;
 use super::{load_mission, load_params, settings_from};
 use crate::cli::PlotCommand;
 use anyhow::{Context, Result};
+use h2hev::analyse::figures::{KpiVsFeature, ScatterGroup};
+use h2hev::analyse::regression::{fit, pearson};
 use h2hev::evaluate::{candidates, evaluate_arch};
-use h2hev::report::engine_map::{engine_map_svg, engine_points, PointSet};
-use h2hev::report::plots::{histogram_svg, scatter_svg, tradeoff_svg, FrontSeries};
+use h2hev::report::engine_map::{engine_points, EngineMap, PointSet};
+use h2hev::report::figure::write_figure;
+use h2hev::report::histogram::Histogram;
+use h2hev::report::plots::{arch_color, FrontSeries};
+use h2hev::report::tradeoff::Tradeoff;
 use h2hev::simulate::simulate_base;
 use h2hev::study::{front_file_name, read_rows, StudyDir, StudyRow};
 use h2hev::vehicle::Arch;
@@ -18,8 +23,8 @@ pub fn run(c: PlotCommand) -> Result<ExitCode> {
     match c {
         PlotCommand::Front { dir, mission, out } => {
             let rows = read_rows(&StudyDir(dir.clone()).missions()).unwrap_or_default();
-            plot_mission(&dir, &mission, &rows, &out)?;
-            eprintln!("wrote {}", out.display());
+            let [svg, png] = plot_mission(&dir, &mission, &rows, &out)?;
+            eprintln!("wrote {} and {}", svg.display(), png.display());
         }
         PlotCommand::Study { dirs, out, fronts } => plot_study(&dirs, &out, fronts)?,
         PlotCommand::Trajectories {
@@ -49,7 +54,7 @@ pub fn run(c: PlotCommand) -> Result<ExitCode> {
             let f = &r.front;
             let star = &f.points[f.star];
             let (tri, tri_label) = match f.triangle {
-                Some(i) => (&f.points[i], "S▲: NOx = 0.1·NOx₀"),
+                Some(i) => (&f.points[i], "S▲"),
                 None if f.triangle_reachable => {
                     // The nearest solved point to the interpolated S▲.
                     let i = (0..f.points.len())
@@ -58,23 +63,19 @@ pub fn run(c: PlotCommand) -> Result<ExitCode> {
                             d(a).total_cmp(&d(b))
                         })
                         .unwrap_or(f.square);
-                    (&f.points[i], "S▲ (nearest solved point)")
+                    (&f.points[i], "S▲ (nearest solved)")
                 }
                 None => (&f.points[f.square], "S■ (S▲ unreachable)"),
             };
             let sets = [
                 PointSet {
-                    label: format!(
-                        "S★: least H2, {:.1} g H2, {:.1} mg NOx",
-                        star.h2_g,
-                        star.nox_g * 1e3
-                    ),
+                    label: format!("S★: {:.1} g H2, {:.1} mg NOx", star.h2_g, star.nox_g * 1e3),
                     points: engine_points(&set, &star.choices),
                     triangles: false,
                 },
                 PointSet {
                     label: format!(
-                        "{tri_label}, {:.1} g H2, {:.1} mg NOx",
+                        "{tri_label}: {:.1} g H2, {:.1} mg NOx",
                         tri.h2_g,
                         tri.nox_g * 1e3
                     ),
@@ -89,8 +90,13 @@ pub fn run(c: PlotCommand) -> Result<ExitCode> {
                 "{} vehicle on {}: engine operating points on the NOx map",
                 arch, mission.name
             );
-            engine_map_svg(&out, &params.engine, &title, &sets)?;
-            eprintln!("wrote {}", out.display());
+            let map = EngineMap {
+                engine: &params.engine,
+                title,
+                sets: sets.into(),
+            };
+            let [svg, png] = write_figure(&out, &map)?;
+            eprintln!("wrote {} and {}", svg.display(), png.display());
         }
     }
     Ok(ExitCode::SUCCESS)
@@ -131,13 +137,14 @@ fn mission_series(dir: &Path, mission: &str, rows: &[StudyRow]) -> Result<Vec<Fr
     Ok(out)
 }
 
-fn plot_mission(dir: &Path, mission: &str, rows: &[StudyRow], out: &Path) -> Result<()> {
+/// The trade-off figure of one mission as `out` with the extensions .svg and .png.
+fn plot_mission(dir: &Path, mission: &str, rows: &[StudyRow], out: &Path) -> Result<[PathBuf; 2]> {
     let series = mission_series(dir, mission, rows)?;
     if let Some(d) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(d).with_context(|| format!("creating {}", d.display()))?;
     }
-    tradeoff_svg(out, &format!("H2–NOx trade-off on {mission}"), &series)?;
-    Ok(())
+    let fig = Tradeoff::new(format!("H2–NOx trade-off on {mission}"), series)?;
+    Ok(write_figure(out, &fig)?)
 }
 
 fn by_arch<T>(rows: &[StudyRow], f: impl Fn(&StudyRow) -> T) -> Vec<(Arch, Vec<T>)> {
@@ -186,15 +193,14 @@ fn plot_study(dirs: &[PathBuf], out: &Path, fronts: bool) -> Result<()> {
     ];
     let mut written = Vec::new();
     for (name, label, f) in kpis {
-        let p = out.join(format!("hist_{name}.svg"));
-        histogram_svg(
-            &p,
-            &format!("{label} over {n} missions"),
+        let short = label.split(" = ").next().unwrap_or(label);
+        let fig = Histogram::new(
+            format!("{short} over {n} missions"),
             label,
             &by_arch(&rows, |r| f(r) * 100.0),
             bins,
         )?;
-        written.push(p);
+        written.extend(write_figure(&out.join(format!("hist_{name}")), &fig)?);
     }
     let features: [Column; 3] = [
         ("mean_speed", "mean speed (km/h)", |r| {
@@ -208,15 +214,16 @@ fn plot_study(dirs: &[PathBuf], out: &Path, fronts: bool) -> Result<()> {
         }),
     ];
     for (name, label, f) in features {
-        let p = out.join(format!("dh2_vs_{name}.svg"));
-        scatter_svg(
-            &p,
-            &format!("ΔH2 against {}", label.split(" (").next().unwrap_or(label)),
-            label,
-            "ΔH2 = 1 − H2(S▲)/H2₀ (%)",
-            &by_arch(&rows, |r| (f(r), r.kpis.dh2 * 100.0)),
-        )?;
-        written.push(p);
+        let fig = KpiVsFeature {
+            title: format!("ΔH2 against {}", label.split(" (").next().unwrap_or(label)),
+            x_label: label.into(),
+            y_label: "ΔH2 = 1 − H2(S▲)/H2₀ (%)".into(),
+            groups: by_arch(&rows, |r| (f(r), r.kpis.dh2 * 100.0))
+                .into_iter()
+                .map(|(arch, points)| trend(arch, points))
+                .collect(),
+        };
+        written.extend(write_figure(&out.join(format!("dh2_vs_{name}")), &fig)?);
     }
     if fronts {
         for d in dirs {
@@ -237,13 +244,35 @@ fn plot_study(dirs: &[PathBuf], out: &Path, fronts: bool) -> Result<()> {
                         .join(front_file_name(&id, a))
                         .exists()
                 }) {
-                    let p = out.join("fronts").join(format!("{id}_tradeoff.svg"));
-                    plot_mission(&d, &id, &rows, &p)?;
-                    written.push(p);
+                    let p = out.join("fronts").join(format!("{id}_tradeoff"));
+                    written.extend(plot_mission(&d, &id, &rows, &p)?);
                 }
             }
         }
     }
-    eprintln!("wrote {} plots into {}", written.len(), out.display());
+    eprintln!(
+        "wrote {} figure files (SVG and PNG) into {}",
+        written.len(),
+        out.display()
+    );
     Ok(())
+}
+
+/// The points of one architecture with their least-squares line and Pearson's r.
+fn trend(arch: Arch, points: Vec<(f64, f64)>) -> ScatterGroup {
+    let (x, y): (Vec<f64>, Vec<f64>) = points
+        .iter()
+        .copied()
+        .filter(|p| p.0.is_finite() && p.1.is_finite())
+        .unzip();
+    let line = fit(&[&x], &["x"], &y)
+        .ok()
+        .map(|f| (f.intercept, f.coefs[0].raw));
+    ScatterGroup {
+        label: arch.name().into(),
+        color: arch_color(arch),
+        r: pearson(&x, &y),
+        points: x.into_iter().zip(y).collect(),
+        line,
+    }
 }

@@ -2,8 +2,10 @@
 
 use super::*;
 use crate::evaluate::Settings;
-use crate::report::plots::{tradeoff_svg, FrontSeries};
+use crate::report::figure::write_figure;
+use crate::report::plots::FrontSeries;
 use crate::report::tables::{pct, Format};
+use crate::report::tradeoff::Tradeoff;
 use crate::study::{front_file_name, write_atomic};
 use crate::vehicle::Arch;
 use serde::Serialize;
@@ -69,7 +71,7 @@ fn mkdir(p: &Path) -> Result<(), PaperError> {
 /// Writes the report into `out`: `README.md`, `table5.csv`,
 /// `equal_nox_wltc.csv`, `cycles.csv` (and `conventions.csv`,
 /// `distributions.csv`, `before_after.csv` where computed),
-/// `fronts/<cycle>_<arch>.csv`, `plots/<cycle>_tradeoff.svg` and
+/// `fronts/<cycle>_<arch>.csv`, `plots/<cycle>_tradeoff.svg` and `.png`, and
 /// `manifest.json`. Returns the files written (relative to `out`).
 pub fn write_report(
     study: &PaperStudy,
@@ -117,15 +119,15 @@ pub fn write_report(
     }
     let mut plots = Vec::new();
     for run in &res.runs {
-        let rel = PathBuf::from("plots").join(format!("{}_tradeoff.svg", run.which.key()));
+        let stem = PathBuf::from("plots").join(format!("{}_tradeoff", run.which.key()));
         let series: Vec<FrontSeries> = [Arch::Parallel, Arch::Series, Arch::Mixed]
             .iter()
             .filter_map(|&a| run.arch(a))
             .map(|r| FrontSeries::from_front(r.arch, &r.front, run.base.h2_g, run.base.nox_g))
             .collect();
         let title = format!("H2–NOx trade-off, {} ({})", run.which.label(), run.name);
-        tradeoff_svg(&out.join(&rel), &title, &series)?;
-        plots.push(rel);
+        write_figure(&out.join(&stem), &Tradeoff::new(title, series)?)?;
+        plots.extend(["svg", "png"].map(|e| stem.with_extension(e)));
     }
     let readme = render_readme(study, command, &t);
     put(PathBuf::from("README.md"), readme.as_bytes())?;

@@ -1,38 +1,27 @@
-//! Engine operating points on the NOx map: a colour map of log ṁ_NOx over
-//! engine speed × torque, the full-load and ultra-lean curves, and the
-//! operating points of calibrations.
+//! Engine maps under operating points: a heat map (one bitmap image, the
+//! colours of plotters' viridis map) of log ṁ_NOx or of the brake
+//! efficiency over engine speed × torque below the full-load curve, the
+//! full-load curve T_max(ω), the ultra-lean iso-line T_iso(ω), the
+//! ṁ_NOx = 2 mg/s contour (the paper's bound of the ultra-lean region) and
+//! the operating points of calibrations.
 
-use super::plots::{
-    canvas, draw_legend, finish, fmt_tick, house_chart, house_mesh, DrawResult, HouseChart,
-    PlotError, FONT, SIZE,
-};
+use super::axes::{fmt_tick, house_chart, house_mesh, log_ticks, titled, HouseChart};
+use super::figure::{split_legend, Figure, PrintSize, COLUMN_IN};
+use super::plots::DrawResult;
+use super::style::{px, text, Legend, Line, Marker, Shape, Swatch, LABEL_PT, TEXT_PT};
 use crate::components::Engine;
 use crate::vehicle::candidates::CandidateSet;
+use contour::ContourBuilder;
+use plotters::coord::ranged1d::ValueFormatter;
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::full_palette;
-use std::path::Path;
+use std::ops::Range;
 
-/// A perceptually uniform colour scale (viridis anchors, linear between them), t in [0, 1].
-pub fn viridis(t: f64) -> RGBColor {
-    const A: [(u8, u8, u8); 9] = [
-        (68, 1, 84),
-        (71, 44, 122),
-        (59, 82, 139),
-        (44, 114, 142),
-        (33, 145, 140),
-        (39, 173, 129),
-        (94, 201, 98),
-        (170, 220, 50),
-        (253, 231, 37),
-    ];
-    let x = t.clamp(0.0, 1.0) * (A.len() - 1) as f64;
-    let i = (x.floor() as usize).min(A.len() - 2);
-    let f = x - i as f64;
-    let mix = |a: u8, b: u8| (f64::from(a) + f * (f64::from(b) - f64::from(a))).round() as u8;
-    let (a, b) = (A[i], A[i + 1]);
-    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
-}
+/// The NOx level of the contour, mg/s (the paper: NOx below 2 mg/s in the
+/// ultra-lean region).
+pub const NOX_CONTOUR_MGPS: f64 = 2.0;
 
 /// Engine speed and torque of the stages where the chosen candidates run
 /// the engine (from [`crate::ocp::OperatingPoint::choices`]).
@@ -61,18 +50,6 @@ pub struct PointSet {
     pub triangles: bool,
 }
 
-/// Engine operating points on the NOx map: colour map of log ṁ_NOx over
-/// engine speed × torque below the full-load curve T_max(ω), the ultra-lean
-/// iso-line T_iso(ω), and the point sets.
-pub fn engine_map_svg(
-    path: &Path,
-    engine: &Engine,
-    title: &str,
-    sets: &[PointSet],
-) -> Result<(), PlotError> {
-    finish(path, draw_engine_map(path, engine, title, sets))
-}
-
 /// The quantity of a map panel.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum MapKind {
@@ -88,89 +65,99 @@ pub const EFFICIENCY_FLOOR: f64 = 0.2;
 /// How a map is drawn.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) struct MapStyle {
-    /// The torque axis reaches this multiple of max T_max (room for the legend).
+    /// The torque axis reaches this multiple of max T_max.
     pub(super) headroom: f64,
-    /// Cell colours blended with white: 1 keeps them, 0 gives white.
+    /// Colours blended with white: 1 keeps them, 0 gives white.
     pub(super) strength: f64,
-    /// Cells reach this share of a cell into their lower and left neighbours
-    /// (drawn before them), hiding the seams of anti-aliased rasterisation.
-    pub(super) overlap: f64,
 }
 
-/// The style of `plot engine`: full colours, 1.32·T_max.
+/// The style of `plot engine`: full colours, 1.08·T_max.
 pub(super) const FULL: MapStyle = MapStyle {
-    headroom: 1.32,
+    headroom: 1.08,
     strength: 1.0,
-    overlap: 0.0,
 };
 
-/// A map on the cell centres of an ω_e × T_e grid below full load, with its
-/// colour range and style.
-pub(super) struct MapGrid {
+/// The full-load curve.
+pub(super) fn full_load_line() -> Line {
+    Line::solid(BLACK, 1.4)
+}
+
+/// The ultra-lean iso-line: white dashes on a black casing (seen on the
+/// dark and the light end of the colour map, and in the legend).
+pub(super) fn iso_lines() -> Vec<Line> {
+    vec![
+        Line::solid(BLACK, 1.6),
+        Line::dashed(WHITE, 0.9, (3.0, 2.0)),
+    ]
+}
+
+/// The 2 mg/s contour.
+pub(super) fn contour_line() -> Line {
+    Line::solid(full_palette::PINK_A400, 1.2)
+}
+
+/// The legend entries of the curves of a map.
+pub(super) fn curve_entries(l: &mut Legend) {
+    l.add(Swatch::Line(full_load_line()), "full load T_max(ω_e)");
+    l.add(Swatch::Lines(iso_lines()), "ultra-lean limit T_iso(ω_e)");
+    l.add(
+        Swatch::Line(contour_line()),
+        format!("ṁ_NOx = {NOX_CONTOUR_MGPS} mg/s"),
+    );
+}
+
+/// A map of one quantity over ω_e × T_e below full load, with its colour range.
+pub(super) struct MapGrid<'e> {
+    engine: &'e Engine,
     kind: MapKind,
     style: MapStyle,
     pub(super) w0: f64,
     pub(super) w1: f64,
     pub(super) t1: f64,
-    dw: f64,
-    dtq: f64,
-    cells: Vec<(usize, usize, f64)>,
     lo: f64,
     hi: f64,
 }
 
-impl MapGrid {
-    /// The 90 × 70 cells of `kind` (NOx in mg/s floored at 10⁻¹²).
-    pub(super) fn new(engine: &Engine, kind: MapKind, style: MapStyle) -> Self {
+impl<'e> MapGrid<'e> {
+    /// The map of `kind`; its colour range from a 90 × 70 scan (NOx: four
+    /// decades below the highest rate).
+    pub(super) fn new(engine: &'e Engine, kind: MapKind, style: MapStyle) -> Self {
         let (w0, w1) = (engine.spec().speed_min_radps, engine.spec().speed_max_radps);
-        let (nw, nt) = (90usize, 70usize);
         let t_peak = (0..=200)
             .filter_map(|i| engine.max_torque(w0 + (w1 - w0) * i as f64 / 200.0))
             .fold(0.0, f64::max);
-        let t1 = t_peak * style.headroom;
-        let mut cells = Vec::with_capacity(nw * nt);
-        let (dw, dtq) = ((w1 - w0) / nw as f64, t1 / nt as f64);
-        for i in 0..nw {
-            let w = w0 + (i as f64 + 0.5) * dw;
-            let tmax = engine.max_torque(w).unwrap_or(0.0);
-            for j in 0..nt {
-                let t = (j as f64 + 0.5) * dtq;
-                if t > tmax {
-                    continue;
-                }
-                let v = match kind {
-                    MapKind::Nox => engine.nox_rate_gps(w, t).map(|n| (n * 1e3).max(1e-12)),
-                    MapKind::Efficiency => engine.efficiency(w, t),
-                };
-                if let Some(v) = v {
-                    cells.push((i, j, v));
-                }
-            }
-        }
-        let (lo, hi) = match kind {
-            MapKind::Nox => {
-                let hi = cells.iter().map(|c| c.2).fold(1e-9, f64::max);
-                (hi * 1e-4, hi)
-            }
-            MapKind::Efficiency => {
-                let hi = cells
-                    .iter()
-                    .map(|c| c.2)
-                    .fold(EFFICIENCY_FLOOR + 0.01, f64::max);
-                (EFFICIENCY_FLOOR, hi)
-            }
-        };
-        Self {
+        let mut g = Self {
+            engine,
             kind,
             style,
             w0,
             w1,
-            t1,
-            dw,
-            dtq,
-            cells,
-            lo,
-            hi,
+            t1: t_peak * style.headroom,
+            lo: 0.0,
+            hi: 1.0,
+        };
+        let hi = (0..90)
+            .flat_map(|i| (0..70).map(move |j| (i, j)))
+            .filter_map(|(i, j)| {
+                let w = w0 + (f64::from(i) + 0.5) * (w1 - w0) / 90.0;
+                g.value(w, (f64::from(j) + 0.5) * g.t1 / 70.0)
+            })
+            .fold(f64::NEG_INFINITY, f64::max);
+        (g.lo, g.hi) = match kind {
+            MapKind::Nox => (hi.max(1e-9) * 1e-4, hi.max(1e-9)),
+            MapKind::Efficiency => (EFFICIENCY_FLOOR, hi.max(EFFICIENCY_FLOOR + 0.01)),
+        };
+        g
+    }
+
+    /// The quantity at (ω, T) (NOx in mg/s floored at 10⁻¹²); `None` above full load.
+    fn value(&self, w: f64, t: f64) -> Option<f64> {
+        if t > self.engine.max_torque(w)? {
+            return None;
+        }
+        match self.kind {
+            MapKind::Nox => self.engine.nox_rate_gps(w, t).map(|n| (n * 1e3).max(1e-12)),
+            MapKind::Efficiency => self.engine.efficiency(w, t),
         }
     }
 
@@ -185,61 +172,115 @@ impl MapGrid {
         }
     }
 
-    /// Draws the cells (viridis colours in the grid's style), the
-    /// full-load curve and the ultra-lean iso-line, with legend entries.
+    /// The colour at `frac` in the grid's style.
+    fn color(&self, frac: f64) -> [u8; 3] {
+        let c = ViridisRGB::get_color(frac);
+        let s = self.style.strength.clamp(0.0, 1.0);
+        let f = |x: u8| (255.0 - s * (255.0 - f64::from(x))).round() as u8;
+        [f(c.0), f(c.1), f(c.2)]
+    }
+
+    /// The RGB pixels of the map over `w` × `h` pixels (white above full load).
+    fn raster(&self, (w, h): (u32, u32)) -> Vec<u8> {
+        let mut buf = Vec::with_capacity(w as usize * h as usize * 3);
+        for j in 0..h {
+            let t = self.t1 * (1.0 - (f64::from(j) + 0.5) / f64::from(h));
+            for i in 0..w {
+                let s = self.w0 + (self.w1 - self.w0) * (f64::from(i) + 0.5) / f64::from(w);
+                let rgb = self
+                    .value(s, t)
+                    .map_or([255; 3], |v| self.color(self.frac(v)));
+                buf.extend_from_slice(&rgb);
+            }
+        }
+        buf
+    }
+
+    /// The ṁ_NOx = [`NOX_CONTOUR_MGPS`] isolines as polylines (ω, T),
+    /// marching squares on a 181 × 141 grid of log ṁ_NOx (continued above
+    /// full load by its value there), cut where they run along the grid's edge.
+    pub(super) fn nox_contour(&self) -> Vec<Vec<(f64, f64)>> {
+        let (nx, ny) = (181usize, 141usize);
+        let (dw, dt) = (
+            (self.w1 - self.w0) / (nx - 1) as f64,
+            self.t1 / (ny - 1) as f64,
+        );
+        let e = self.engine;
+        let log_nox = |w: f64, t: f64| {
+            let t = e.max_torque(w).map_or(t, |m| t.min(m));
+            e.nox_rate_gps(w, t)
+                .map_or(f64::NAN, |n| (n * 1e3).max(1e-12).log10())
+        };
+        let values: Vec<f64> = (0..ny)
+            .flat_map(|j| (0..nx).map(move |i| (i, j)))
+            .map(|(i, j)| log_nox(self.w0 + i as f64 * dw, j as f64 * dt))
+            .collect();
+        let Ok(lines) = ContourBuilder::new(nx, ny, true)
+            .x_origin(self.w0)
+            .x_step(dw)
+            .y_step(dt)
+            .lines(&values, &[NOX_CONTOUR_MGPS.log10()])
+        else {
+            return Vec::new();
+        };
+        let inside = |p: &(f64, f64)| {
+            p.0 > self.w0 + 0.6 * dw
+                && p.0 < self.w1 - 0.6 * dw
+                && p.1 > 0.6 * dt
+                && p.1 < self.t1 - 0.6 * dt
+        };
+        let mut out = Vec::new();
+        for line in lines.iter().flat_map(|l| l.geometry().0.iter()) {
+            let pts: Vec<(f64, f64)> = line.0.iter().map(|c| (c.x, c.y)).collect();
+            for piece in pts.split(|p| !inside(p)).filter(|s| s.len() > 1) {
+                out.push(piece.to_vec());
+            }
+        }
+        out
+    }
+
+    /// Draws the heat map (one bitmap over the plotting area), the
+    /// full-load curve, the ultra-lean iso-line and, on the NOx map, the
+    /// 2 mg/s contour.
     pub(super) fn draw<DB: DrawingBackend>(
         &self,
-        chart: &mut HouseChart<'_, DB, std::ops::Range<f64>, std::ops::Range<f64>>,
-        engine: &Engine,
+        chart: &mut HouseChart<'_, DB, Range<f64>, Range<f64>>,
     ) -> DrawResult
     where
         DB::ErrorType: 'static,
     {
-        let (ow, ot) = (self.style.overlap * self.dw, self.style.overlap * self.dtq);
-        chart.draw_series(self.cells.iter().map(|&(i, j, v)| {
-            let x = self.w0 + i as f64 * self.dw;
-            let y = j as f64 * self.dtq;
-            let c = faded(viridis(self.frac(v)), self.style.strength);
-            let (xl, yl) = ((x - ow).max(self.w0), (y - ot).max(0.0));
-            Rectangle::new([(xl, yl), (x + self.dw, y + self.dtq)], c.filled())
-        }))?;
-        let (w0, w1) = (self.w0, self.w1);
+        let plot = chart.plotting_area();
+        let (xr, yr) = plot.get_pixel_range();
+        let size = ((xr.end - xr.start) as u32, (yr.end - yr.start) as u32);
+        if let Some(img) =
+            BitMapElement::with_owned_buffer((self.w0, self.t1), size, self.raster(size))
+        {
+            plot.draw(&img)?;
+        }
+        let e = self.engine;
         let curve = |f: &dyn Fn(f64) -> Option<f64>| -> Vec<(f64, f64)> {
             (0..=300)
                 .filter_map(|i| {
-                    let w = w0 + (w1 - w0) * i as f64 / 300.0;
+                    let w = self.w0 + (self.w1 - self.w0) * i as f64 / 300.0;
                     f(w).map(|t| (w, t))
                 })
                 .collect()
         };
-        chart
-            .draw_series(LineSeries::new(
-                curve(&|w| engine.max_torque(w)),
-                BLACK.stroke_width(3),
-            ))?
-            .label("full load T_max(ω_e)")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], BLACK.stroke_width(3)));
-        chart
-            .draw_series(DashedLineSeries::new(
-                curve(&|w| {
-                    let t = engine.iso_torque(w);
-                    t.is_finite().then_some(t)
-                }),
-                8,
-                5,
-                WHITE.stroke_width(2),
-            ))?
-            .label("ultra-lean limit T_iso(ω_e)")
-            .legend(|(x, y)| {
-                PathElement::new(
-                    vec![(x, y), (x + 22, y)],
-                    full_palette::GREY_600.stroke_width(2),
-                )
-            });
+        if self.kind == MapKind::Nox {
+            for piece in self.nox_contour() {
+                contour_line().draw(plot, piece)?;
+            }
+        }
+        let iso = curve(&|w| Some(e.iso_torque(w)).filter(|t| t.is_finite()));
+        for l in iso_lines() {
+            l.draw(plot, iso.clone())?;
+        }
+        full_load_line().draw(plot, curve(&|w| e.max_torque(w)))?;
         Ok(())
     }
 
-    /// The colour bar of the map on `area`.
+    /// The colour bar of the map on `area` (aligned with a [`map_chart`]
+    /// beside it): a bitmap, the scale on the right (log for NOx).
     pub(super) fn draw_colour_bar<DB: DrawingBackend>(
         &self,
         area: &DrawingArea<DB, Shift>,
@@ -247,30 +288,86 @@ impl MapGrid {
     where
         DB::ErrorType: 'static,
     {
-        match self.kind {
-            MapKind::Nox => draw_colour_bar(area, self.lo, self.hi, self.style),
-            MapKind::Efficiency => draw_linear_colour_bar(area, self.lo, self.hi, self.style),
+        let (lo, hi) = (self.lo, self.hi);
+        let plot = match self.kind {
+            MapKind::Nox => {
+                let (bold, light) = log_ticks(lo, hi);
+                let y = (lo..hi)
+                    .log_scale()
+                    .with_key_points(bold)
+                    .with_light_points(light);
+                let mut bar = bar_builder(area).build_cartesian_2d(0.0..1.0, y)?;
+                bar_mesh(&mut bar, "ṁ_NOx (mg/s, log scale)", |y| fmt_tick(*y))?;
+                bar.plotting_area().strip_coord_spec()
+            }
+            MapKind::Efficiency => {
+                let mut bar =
+                    bar_builder(area).build_cartesian_2d(0.0..1.0, lo * 100.0..hi * 100.0)?;
+                bar_mesh(&mut bar, "brake efficiency η (%)", |y| format!("{y:.0}"))?;
+                bar.plotting_area().strip_coord_spec()
+            }
+        };
+        let (w, h) = plot.dim_in_pixel();
+        let mut buf = Vec::with_capacity(w as usize * h as usize * 3);
+        for j in 0..h {
+            let c = self.color(1.0 - (f64::from(j) + 0.5) / f64::from(h));
+            (0..w).for_each(|_| buf.extend_from_slice(&c));
         }
+        if let Some(img) = BitMapElement::with_owned_buffer((0, 0), (w, h), buf) {
+            plot.draw(&img)?;
+        }
+        Ok(())
     }
 }
 
-/// `c` blended with white: `strength` 1 keeps it, 0 gives white.
-fn faded(c: RGBColor, strength: f64) -> RGBColor {
-    if strength >= 1.0 {
-        return c;
-    }
-    let f = |x: u8| (255.0 - strength * (255.0 - f64::from(x))).round() as u8;
-    RGBColor(f(c.0), f(c.1), f(c.2))
+/// The chart builder of a colour bar: the margins of [`map_chart`], the
+/// scale on the right.
+fn bar_builder<'a, 'b, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+) -> ChartBuilder<'a, 'b, DB> {
+    let mut b = ChartBuilder::on(area);
+    b.margin(px(6.0))
+        .margin_left(px(2.0))
+        .x_label_area_size(px(2.6 * TEXT_PT + 6.0))
+        .right_y_label_area_size(px(4.0 * TEXT_PT));
+    b
 }
 
-fn draw_engine_map(path: &Path, engine: &Engine, title: &str, sets: &[PointSet]) -> DrawResult {
-    let grid = MapGrid::new(engine, MapKind::Nox, FULL);
-    let root = canvas(path)?;
-    let (main, bar) = root.split_horizontally(SIZE.0 - 130);
-    let mut chart = house_chart(&main, (title, 22), 70, grid.w0..grid.w1, 0.0..grid.t1)?;
+/// The mesh of a colour bar: only its right axis, labelled.
+fn bar_mesh<DB: DrawingBackend, Y: Ranged + ValueFormatter<<Y as Ranged>::ValueType>>(
+    bar: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, Y>>,
+    desc: &str,
+    fmt: impl Fn(&Y::ValueType) -> String,
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    bar.configure_mesh()
+        .disable_x_mesh()
+        .disable_x_axis()
+        .disable_y_mesh()
+        .y_desc(desc)
+        .y_label_formatter(&fmt)
+        .label_style(text(TEXT_PT))
+        .axis_desc_style(text(LABEL_PT))
+        .set_all_tick_mark_size(px(2.0))
+        .draw()?;
+    Ok(())
+}
+
+/// The chart of a map on `area` (ω_e × T_e, labelled axes, no grid).
+pub(super) fn map_chart<'c, DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    grid: &MapGrid,
+) -> DrawResult<HouseChart<'c, DB, Range<f64>, Range<f64>>>
+where
+    DB::ErrorType: 'static,
+{
+    let mut chart = house_chart(area, 4.2 * TEXT_PT, grid.w0..grid.w1, 0.0..grid.t1)?;
     house_mesh(
         chart
             .configure_mesh()
+            .disable_mesh()
             .x_desc("engine speed ω_e (rad/s)")
             .y_desc("engine torque T_e (Nm)")
             .x_label_formatter(&|x| format!("{x:.0}"))
@@ -278,124 +375,75 @@ fn draw_engine_map(path: &Path, engine: &Engine, title: &str, sets: &[PointSet])
         0.0,
     )
     .draw()?;
-    grid.draw(&mut chart, engine)?;
-    for s in sets {
-        let mut pts: Vec<(i64, i64)> = s
-            .points
-            .iter()
-            .map(|p| ((p.0 * 2.0).round() as i64, (p.1 * 2.0).round() as i64))
-            .collect();
-        pts.sort_unstable();
-        pts.dedup();
-        let pts: Vec<(f64, f64)> = pts
-            .iter()
-            .map(|p| (p.0 as f64 / 2.0, p.1 as f64 / 2.0))
-            .collect();
-        let label = format!("{} ({} engine-on s)", s.label, s.points.len());
-        if s.triangles {
-            let c = full_palette::PINK_A200;
-            chart.draw_series(
-                pts.iter()
-                    .map(|&p| TriangleMarker::new(p, 8, BLACK.filled())),
-            )?;
-            chart
-                .draw_series(pts.iter().map(|&p| TriangleMarker::new(p, 6, c.filled())))?
-                .label(label)
-                .legend(move |(x, y)| {
-                    EmptyElement::at((x + 11, y))
-                        + TriangleMarker::new((0, 0), 8, BLACK.filled())
-                        + TriangleMarker::new((0, 0), 6, c.filled())
-                });
+    Ok(chart)
+}
+
+/// Width of a colour bar with its scale, pt.
+pub(super) const BAR_PT: f64 = 6.0 * TEXT_PT;
+
+/// `plot engine`: operating points of calibrations on the NOx map.
+pub struct EngineMap<'e> {
+    /// The engine of the map.
+    pub engine: &'e Engine,
+    /// Title.
+    pub title: String,
+    /// The operating points.
+    pub sets: Vec<PointSet>,
+}
+
+impl EngineMap<'_> {
+    fn marker(triangles: bool) -> Marker {
+        if triangles {
+            Marker::filled(Shape::Triangle, 3.6, full_palette::PINK_A200)
         } else {
-            let c = WHITE;
-            chart.draw_series(pts.iter().map(|&p| Circle::new(p, 4, c.filled())))?;
-            chart
-                .draw_series(
-                    pts.iter()
-                        .map(|&p| Circle::new(p, 4, BLACK.stroke_width(1))),
-                )?
-                .label(label)
-                .legend(move |(x, y)| {
-                    EmptyElement::at((x + 11, y))
-                        + Circle::new((0, 0), 5, WHITE.filled())
-                        + Circle::new((0, 0), 5, BLACK.stroke_width(1))
-                });
+            Marker::filled(Shape::Circle, 3.0, WHITE)
         }
     }
-    draw_legend(&mut chart, 0.92)?;
-    grid.draw_colour_bar(&bar)?;
-    root.present()?;
-    Ok(())
+
+    fn legend(&self) -> Legend {
+        let mut l = Legend::default();
+        curve_entries(&mut l);
+        for s in &self.sets {
+            let label = format!("{}; {} s engine on", s.label, s.points.len());
+            l.add(Swatch::Marker(Self::marker(s.triangles)), label);
+        }
+        l
+    }
 }
 
-fn draw_colour_bar<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    lo: f64,
-    hi: f64,
-    style: MapStyle,
-) -> DrawResult
-where
-    DB::ErrorType: 'static,
-{
-    let mut bar = ChartBuilder::on(area)
-        .margin_top(60)
-        .margin_bottom(73)
-        .margin_right(10)
-        .y_label_area_size(78)
-        .build_cartesian_2d(0.0..1.0, (lo..hi).log_scale())?;
-    bar.configure_mesh()
-        .disable_x_mesh()
-        .disable_x_axis()
-        .y_desc("ṁ_NOx (mg/s, log scale)")
-        .y_label_formatter(&|y| fmt_tick(*y))
-        .label_style((FONT, 14))
-        .axis_desc_style((FONT, 16))
-        .light_line_style(WHITE.mix(0.0))
-        .bold_line_style(WHITE.mix(0.0))
-        .draw()?;
-    let n = 100;
-    let r = hi / lo;
-    bar.draw_series((0..n).map(|k| {
-        let a = lo * r.powf((k as f64 - style.overlap).max(0.0) / n as f64);
-        let b = lo * r.powf((k + 1) as f64 / n as f64);
-        let c: RGBColor = faded(viridis((k as f64 + 0.5) / n as f64), style.strength);
-        Rectangle::new([(0.0, a), (1.0, b)], c.filled())
-    }))?;
-    Ok(())
-}
+impl Figure for EngineMap<'_> {
+    fn print_size(&self) -> PrintSize {
+        PrintSize::with_legend(COLUMN_IN, 2.7, &self.legend())
+    }
 
-/// A linear colour bar of efficiency in percent.
-fn draw_linear_colour_bar<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    lo: f64,
-    hi: f64,
-    style: MapStyle,
-) -> DrawResult
-where
-    DB::ErrorType: 'static,
-{
-    let mut bar = ChartBuilder::on(area)
-        .margin_top(60)
-        .margin_bottom(73)
-        .margin_right(10)
-        .y_label_area_size(78)
-        .build_cartesian_2d(0.0..1.0, lo * 100.0..hi * 100.0)?;
-    bar.configure_mesh()
-        .disable_x_mesh()
-        .disable_x_axis()
-        .y_desc("brake efficiency η (%)")
-        .y_label_formatter(&|y| format!("{y:.0}"))
-        .label_style((FONT, 14))
-        .axis_desc_style((FONT, 16))
-        .light_line_style(WHITE.mix(0.0))
-        .bold_line_style(WHITE.mix(0.0))
-        .draw()?;
-    let n = 100;
-    bar.draw_series((0..n).map(|k| {
-        let a = 100.0 * (lo + (hi - lo) * (k as f64 - style.overlap).max(0.0) / n as f64);
-        let b = 100.0 * (lo + (hi - lo) * (k + 1) as f64 / n as f64);
-        let c = faded(viridis((k as f64 + 0.5) / n as f64), style.strength);
-        Rectangle::new([(0.0, a), (1.0, b)], c.filled())
-    }))?;
-    Ok(())
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
+    where
+        DB::ErrorType: 'static,
+    {
+        let legend = self.legend();
+        let (top, key) = split_legend(root, &legend);
+        let area = titled(&top, &self.title)?;
+        let grid = MapGrid::new(self.engine, MapKind::Nox, FULL);
+        let (w, _) = area.dim_in_pixel();
+        let (main, bar) = area.split_horizontally(w as i32 - px(BAR_PT));
+        let mut chart = map_chart(&main, &grid)?;
+        grid.draw(&mut chart)?;
+        let plot = chart.plotting_area();
+        for s in &self.sets {
+            let mut pts: Vec<(i64, i64)> = s
+                .points
+                .iter()
+                .map(|p| ((p.0 * 2.0).round() as i64, (p.1 * 2.0).round() as i64))
+                .collect();
+            pts.sort_unstable();
+            pts.dedup();
+            let m = Self::marker(s.triangles);
+            for p in pts {
+                m.draw(plot, (p.0 as f64 / 2.0, p.1 as f64 / 2.0), (0, 0))?;
+            }
+        }
+        grid.draw_colour_bar(&bar)?;
+        legend.draw(&key)?;
+        Ok(())
+    }
 }

@@ -1,16 +1,15 @@
 //! The parallel-mode torque split, SoC over time and EV-mode energy of traced calibrations.
 
 use super::strategy_color;
-use crate::report::figure::Figure;
-use crate::report::plots::{
-    draw_legend, draw_legend_at, fmt_tick, house_chart, house_mesh, DrawResult, FONT,
-};
+use crate::report::axes::{fmt_tick, house_chart, house_mesh, titled};
+use crate::report::figure::{split_legend, Figure, PrintSize, COLUMN_IN, PAGE_IN};
+use crate::report::plots::DrawResult;
+use crate::report::style::{text, Legend, Line, Marker, Shape, Swatch, TEXT_PT};
 use crate::trajectory::TrajectoryRow;
 use crate::vehicle::Arch;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::full_palette;
-use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// The parallel-mode torque split of calibrations, one panel each: the
 /// engine's and the electric machines' shares of the wheel torque against
@@ -22,14 +21,25 @@ pub struct TorqueSplit<'a> {
     pub panels: Vec<(String, &'a [TrajectoryRow])>,
 }
 
+fn diagonal_line() -> Line {
+    Line::dashed(BLACK, 0.8, (3.0, 2.0))
+}
+
+fn engine_marker() -> Marker {
+    Marker::hollow(Shape::Circle, 3.2, full_palette::BLUE_700)
+}
+
+fn machine_marker() -> Marker {
+    Marker::hollow(Shape::Cross, 3.2, full_palette::RED_600)
+}
+
 impl TorqueSplit<'_> {
     fn grid(&self) -> (usize, usize) {
         let cols = self.panels.len().clamp(1, 2);
         (self.panels.len().div_ceil(cols).max(1), cols)
     }
 
-    /// Axis ranges over every panel's parallel-mode stages, with headroom
-    /// for the legend.
+    /// Axis ranges over every panel's parallel-mode stages.
     fn ranges(&self) -> (f64, f64, f64, f64) {
         let (mut x0, mut x1, mut y0, mut y1) = (0.0f64, 10.0f64, 0.0f64, 10.0f64);
         for r in self
@@ -43,28 +53,41 @@ impl TorqueSplit<'_> {
             y0 = y0.min(r.engine_wheel_torque_nm).min(e);
             y1 = y1.max(r.engine_wheel_torque_nm).max(e);
         }
-        let (px, py) = (0.04 * (x1 - x0), 0.05 * (y1 - y0));
-        (x0 - px, x1 + px, y0 - py, y1 + 7.0 * py)
+        let (px_, py) = (0.04 * (x1 - x0), 0.05 * (y1 - y0));
+        (x0 - px_, x1 + px_, y0 - py, y1 + py)
+    }
+
+    fn legend() -> Legend {
+        let mut l = Legend::default();
+        l.add(Swatch::Line(diagonal_line()), "45° line: engine alone");
+        l.add(Swatch::Marker(engine_marker()), "engine");
+        l.add(
+            Swatch::Marker(machine_marker()),
+            "motor and generator (T_req − engine)",
+        );
+        l
     }
 }
 
 impl Figure for TorqueSplit<'_> {
-    fn size(&self) -> (u32, u32) {
-        let (rows, cols) = self.grid();
-        (cols as u32 * 760, rows as u32 * 560 + 50)
+    fn print_size(&self) -> PrintSize {
+        let (rows, _) = self.grid();
+        PrintSize::with_legend(PAGE_IN, 0.3 + 2.6 * rows as f64, &Self::legend())
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
     where
         DB::ErrorType: 'static,
     {
-        let body = root.titled(&self.title, (FONT, 24))?;
+        let legend = Self::legend();
+        let (top, key) = split_legend(root, &legend);
+        let body = titled(&top, &self.title)?;
         let (x0, x1, y0, y1) = self.ranges();
         let diagonal = (x0.max(y0), x1.min(y1));
         for (area, (label, rows)) in body.split_evenly(self.grid()).iter().zip(&self.panels) {
             let pts: Vec<&TrajectoryRow> = rows.iter().filter(|r| r.mode == 2).collect();
-            let caption = format!("{label}: {} s in parallel mode", pts.len());
-            let mut chart = house_chart(area, (caption.as_str(), 20), 75, x0..x1, y0..y1)?;
+            let area = titled(area, &format!("{label}: {} s in parallel mode", pts.len()))?;
+            let mut chart = house_chart(&area, 4.6 * TEXT_PT, x0..x1, y0..y1)?;
             house_mesh(
                 chart
                     .configure_mesh()
@@ -75,36 +98,23 @@ impl Figure for TorqueSplit<'_> {
                 0.12,
             )
             .draw()?;
-            chart
-                .draw_series(DashedLineSeries::new(
-                    vec![(diagonal.0, diagonal.0), (diagonal.1, diagonal.1)],
-                    8,
-                    5,
-                    BLACK.stroke_width(1),
-                ))?
-                .label("45° line: engine alone")
-                .legend(|(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 22, y)], BLACK.stroke_width(1))
-                });
-            chart.draw_series(LineSeries::new([(x0, 0.0), (x1, 0.0)], BLACK.mix(0.3)))?;
-            let eng = full_palette::BLUE_700;
-            chart
-                .draw_series(pts.iter().map(|r| {
-                    let p = (r.wheel_torque_nm, r.engine_wheel_torque_nm);
-                    Circle::new(p, 4, eng.stroke_width(1))
-                }))?
-                .label("engine (○)")
-                .legend(move |(x, y)| Circle::new((x + 11, y), 5, eng.stroke_width(2)));
-            let el = full_palette::RED_600;
-            chart
-                .draw_series(pts.iter().map(|r| {
-                    let t = r.wheel_torque_nm - r.engine_wheel_torque_nm;
-                    Cross::new((r.wheel_torque_nm, t), 4, el.stroke_width(1))
-                }))?
-                .label("motor and generator (×), T_req − engine")
-                .legend(move |(x, y)| Cross::new((x + 11, y), 5, el.stroke_width(2)));
-            draw_legend_at(&mut chart, 0.85, SeriesLabelPosition::UpperLeft)?;
+            let plot = chart.plotting_area();
+            Line::solid(BLACK.mix(0.3), 0.5).draw(plot, vec![(x0, 0.0), (x1, 0.0)])?;
+            diagonal_line().draw(
+                plot,
+                vec![(diagonal.0, diagonal.0), (diagonal.1, diagonal.1)],
+            )?;
+            for r in &pts {
+                let t = r.wheel_torque_nm - r.engine_wheel_torque_nm;
+                engine_marker().draw(
+                    plot,
+                    (r.wheel_torque_nm, r.engine_wheel_torque_nm),
+                    (0, 0),
+                )?;
+                machine_marker().draw(plot, (r.wheel_torque_nm, t), (0, 0))?;
+            }
         }
+        legend.draw(&key)?;
         Ok(())
     }
 }
@@ -119,6 +129,10 @@ pub struct Series<'a> {
     pub rows: &'a [TrajectoryRow],
 }
 
+fn soc_line(index: usize) -> Line {
+    Line::solid(strategy_color(index), 1.0)
+}
+
 /// SoC over time, one panel per architecture, one line per calibration,
 /// the legend beside each panel.
 pub struct SocFigure<'a> {
@@ -131,48 +145,51 @@ pub struct SocFigure<'a> {
 }
 
 impl Figure for SocFigure<'_> {
-    fn size(&self) -> (u32, u32) {
-        (1500, self.panels.len().max(1) as u32 * 340 + 50)
+    fn print_size(&self) -> PrintSize {
+        PrintSize {
+            width_in: PAGE_IN,
+            height_in: 0.3 + 1.7 * self.panels.len().max(1) as f64,
+        }
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
     where
         DB::ErrorType: 'static,
     {
-        let body = root.titled(&self.title, (FONT, 24))?;
+        let body = titled(root, &self.title)?;
         let n = self.panels.len().max(1);
+        let (w, _) = body.dim_in_pixel();
         for (panel, (arch, lines)) in body.split_evenly((n, 1)).iter().zip(&self.panels) {
-            let (area, key) = panel.split_horizontally(1080);
+            let (area, key) = panel.split_horizontally(w as i32 * 62 / 100);
+            let area = titled(&area, &format!("{arch} vehicle"))?;
             let (lo, hi) = soc_range(lines);
             let pad = 0.08 * (hi - lo);
             let t1 = lines.iter().map(|l| l.rows.len()).max().unwrap_or(1) as f64 * self.dt_s;
-            let caption = format!("{arch} vehicle");
             let y = lo - pad..hi + pad;
-            let mut chart = house_chart(&area, (caption.as_str(), 20), 75, 0.0..t1, y)?;
+            let mut chart = house_chart(&area, 5.2 * TEXT_PT, 0.0..t1, y)?;
             house_mesh(
                 chart
                     .configure_mesh()
                     .x_desc("time (s)")
                     .y_desc("SoC (–)")
+                    .y_labels(4)
                     .x_label_formatter(&|x| format!("{x:.0}"))
                     .y_label_formatter(&|y| format!("{y:.3}")),
                 0.12,
             )
             .draw()?;
+            let mut legend = Legend::default();
             for l in lines {
-                let c = strategy_color(l.index);
                 let mut pts: Vec<(f64, f64)> =
                     l.rows.iter().map(|r| (r.time_s, r.soc_start)).collect();
                 if let Some(r) = l.rows.last() {
                     pts.push((r.time_s + self.dt_s, r.soc_end));
                 }
-                chart.draw_series(LineSeries::new(pts, c.stroke_width(2)))?;
+                soc_line(l.index).draw(chart.plotting_area(), pts)?;
+                legend.add(Swatch::Line(soc_line(l.index)), l.label.clone());
             }
-            let entries: Vec<(RGBColor, &str)> = lines
-                .iter()
-                .map(|l| (strategy_color(l.index), l.label.as_str()))
-                .collect();
-            draw_key(&key, &entries)?;
+            let (_, key) = key.split_vertically(key.dim_in_pixel().1 as i32 / 6);
+            legend.draw(&key)?;
         }
         Ok(())
     }
@@ -191,23 +208,6 @@ fn soc_range(lines: &[Series]) -> (f64, f64) {
         (true, false) => (lo - 0.01, hi + 0.01),
         (false, _) => (0.0, 1.0),
     }
-}
-
-/// A legend beside a chart: a line of each colour and its text, from the top.
-fn draw_key<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    entries: &[(RGBColor, &str)],
-) -> DrawResult
-where
-    DB::ErrorType: 'static,
-{
-    let style = TextStyle::from((FONT, 15)).pos(Pos::new(HPos::Left, VPos::Center));
-    for (i, (c, text)) in entries.iter().enumerate() {
-        let y = 70 + 26 * i as i32;
-        area.draw(&PathElement::new(vec![(8, y), (36, y)], c.stroke_width(3)))?;
-        area.draw(&Text::new(text.to_string(), (44, y), style.clone()))?;
-    }
-    Ok(())
 }
 
 /// One bar of an [`EvEnergy`] figure.
@@ -229,29 +229,59 @@ pub struct EvEnergy {
     pub groups: Vec<(Arch, Vec<Bar>)>,
 }
 
+impl EvEnergy {
+    fn legend(&self) -> Legend {
+        let mut l = Legend::default();
+        let mut seen: Vec<usize> = Vec::new();
+        for b in self.groups.iter().flat_map(|g| g.1.iter()) {
+            if !seen.contains(&b.index) {
+                seen.push(b.index);
+                l.add(
+                    Swatch::Bar(strategy_color(b.index).to_rgba()),
+                    b.label.clone(),
+                );
+            }
+        }
+        l
+    }
+
+    /// One column for up to six bars, the page width beyond.
+    fn width_in(&self) -> f64 {
+        let bars: usize = self.groups.iter().map(|g| g.1.len()).sum();
+        if bars <= 6 {
+            COLUMN_IN
+        } else {
+            PAGE_IN
+        }
+    }
+}
+
 impl Figure for EvEnergy {
-    fn size(&self) -> (u32, u32) {
-        (1200, 680)
+    fn print_size(&self) -> PrintSize {
+        PrintSize::with_legend(self.width_in(), 2.6, &self.legend())
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
     where
         DB::ErrorType: 'static,
     {
+        let legend = self.legend();
+        let (top, key) = split_legend(root, &legend);
+        let area = titled(&top, &self.title)?;
         let n = self.groups.len().max(1);
         let bars = || self.groups.iter().flat_map(|g| g.1.iter());
-        let top = bars().map(|b| b.energy_j).fold(0.0, f64::max) * 1e-6;
-        let top = if top > 0.0 { top * 1.45 } else { 1.0 };
+        let top_mj = bars().map(|b| b.energy_j).fold(0.0, f64::max) * 1e-6;
+        let top_mj = if top_mj > 0.0 { top_mj * 1.15 } else { 1.0 };
         let names: Vec<&'static str> = self.groups.iter().map(|g| g.0.name()).collect();
         let x = -0.5..n as f64 - 0.5;
-        let mut chart = house_chart(root, (self.title.as_str(), 24), 75, x, 0.0..top)?;
+        let mut chart = house_chart(&area, 4.2 * TEXT_PT, x, 0.0..top_mj)?;
         house_mesh(
             chart
                 .configure_mesh()
                 .disable_x_mesh()
                 .x_labels(n)
                 .x_desc("architecture")
-                .y_desc("positive electric energy in EV mode (MJ)")
+                .y_desc("EV-mode electric energy (MJ)")
                 .x_label_formatter(&|x| {
                     let i = x.round();
                     let on = (x - i).abs() < 1e-6 && i >= 0.0;
@@ -262,26 +292,23 @@ impl Figure for EvEnergy {
             0.12,
         )
         .draw()?;
-        let mut labelled: Vec<usize> = Vec::new();
+        let value = text(TEXT_PT).pos(plotters::style::text_anchor::Pos::new(
+            plotters::style::text_anchor::HPos::Center,
+            plotters::style::text_anchor::VPos::Bottom,
+        ));
         for (g, (_, group)) in self.groups.iter().enumerate() {
             let w = 0.8 / group.len().max(1) as f64;
             for (j, b) in group.iter().enumerate() {
                 let x0 = g as f64 - 0.4 + j as f64 * w;
                 let mj = b.energy_j * 1e-6;
                 let c = strategy_color(b.index);
-                let rect = Rectangle::new([(x0 + 0.1 * w, 0.0), (x0 + 0.9 * w, mj)], c.filled());
-                let drawn = chart.draw_series([rect])?;
-                if !labelled.contains(&b.index) {
-                    labelled.push(b.index);
-                    drawn.label(b.label.clone()).legend(move |(x, y)| {
-                        Rectangle::new([(x, y - 6), (x + 18, y + 6)], c.filled())
-                    });
-                }
-                let at = (x0 + 0.2 * w, mj + top * 0.045);
-                chart.draw_series([Text::new(format!("{mj:.2}"), at, (FONT, 14))])?;
+                let rect = Rectangle::new([(x0 + 0.08 * w, 0.0), (x0 + 0.92 * w, mj)], c.filled());
+                chart.draw_series([rect])?;
+                let at = (x0 + 0.5 * w, mj);
+                chart.draw_series([Text::new(format!("{mj:.2}"), at, value.clone())])?;
             }
         }
-        draw_legend(&mut chart, 0.9)?;
+        legend.draw(&key)?;
         Ok(())
     }
 }

@@ -2,9 +2,11 @@
 //! and the NOx map (right).
 
 use crate::components::Engine;
-use crate::report::engine_map::{MapGrid, MapKind, MapStyle};
-use crate::report::figure::Figure;
-use crate::report::plots::{draw_legend, house_chart, house_mesh, DrawResult, HouseChart, FONT};
+use crate::report::axes::{titled, HouseChart};
+use crate::report::engine_map::{curve_entries, map_chart, MapGrid, MapKind, MapStyle, BAR_PT};
+use crate::report::figure::{split_legend, Figure, PrintSize, PAGE_IN};
+use crate::report::plots::DrawResult;
+use crate::report::style::{px, Legend, Marker, Shape, Swatch};
 use crate::trajectory::{EngineUse, TrajectoryRow};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -12,15 +14,11 @@ use plotters::style::full_palette;
 use std::collections::BTreeMap;
 use std::ops::Range;
 
-/// The maps under operating points: pale, with room for a seven-line legend.
+/// The maps under operating points: pale, with a little headroom.
 const FADED: MapStyle = MapStyle {
-    headroom: 1.62,
+    headroom: 1.08,
     strength: 0.55,
-    overlap: 0.3,
 };
-
-/// Width of one of the two panels (map and colour bar), px.
-const PANEL_W: u32 = 860;
 
 /// The figure: both maps with the engine-on stages as dots.
 pub struct EnginePoints<'a, 'e> {
@@ -32,40 +30,62 @@ pub struct EnginePoints<'a, 'e> {
     pub rows: &'a [TrajectoryRow],
 }
 
+impl EnginePoints<'_, '_> {
+    fn legend(&self, bins: &[Bin]) -> Legend {
+        let mut l = Legend::default();
+        curve_entries(&mut l);
+        let mut uses: Vec<EngineUse> = bins.iter().map(|b| b.engine_use).collect();
+        uses.sort();
+        uses.dedup();
+        for u in uses {
+            let (c, text) = use_style(u);
+            let secs: usize = bins
+                .iter()
+                .filter(|b| b.engine_use == u)
+                .map(|b| b.stages)
+                .sum();
+            l.add(
+                Swatch::Marker(Marker::filled(Shape::Circle, 4.0, c)),
+                format!("{text} ({secs} s)"),
+            );
+        }
+        let max = bins.first().map_or(1, |b| b.stages);
+        l.add(
+            Swatch::Marker(Marker::hollow(Shape::Circle, 4.0, BLACK)),
+            format!("dot area ∝ time at the point (largest {max} s)"),
+        );
+        l
+    }
+}
+
 impl Figure for EnginePoints<'_, '_> {
-    fn size(&self) -> (u32, u32) {
-        (2 * PANEL_W, 700)
+    fn print_size(&self) -> PrintSize {
+        let bins = binned(self.rows, &MapGrid::new(self.engine, MapKind::Nox, FADED));
+        PrintSize::with_legend(PAGE_IN, 2.9, &self.legend(&bins))
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
     where
         DB::ErrorType: 'static,
     {
-        let body = root.titled(&self.title, (FONT, 24))?;
-        let (left, right) = body.split_horizontally(PANEL_W);
-        for (area, kind) in [(left, MapKind::Efficiency), (right, MapKind::Nox)] {
+        let bins = binned(self.rows, &MapGrid::new(self.engine, MapKind::Nox, FADED));
+        let legend = self.legend(&bins);
+        let (top, key) = split_legend(root, &legend);
+        let body = titled(&top, &self.title)?;
+        for (area, kind) in body
+            .split_evenly((1, 2))
+            .iter()
+            .zip([MapKind::Efficiency, MapKind::Nox])
+        {
             let grid = MapGrid::new(self.engine, kind, FADED);
-            let (main, bar) = area.split_horizontally(PANEL_W - 130);
-            let caption = match kind {
-                MapKind::Efficiency => "on the efficiency map",
-                MapKind::Nox => "on the NOx map",
-            };
-            let mut chart = house_chart(&main, (caption, 20), 70, grid.w0..grid.w1, 0.0..grid.t1)?;
-            house_mesh(
-                chart
-                    .configure_mesh()
-                    .x_desc("engine speed ω_e (rad/s)")
-                    .y_desc("engine torque T_e (Nm)")
-                    .x_label_formatter(&|x| format!("{x:.0}"))
-                    .y_label_formatter(&|y| format!("{y:.0}")),
-                0.0,
-            )
-            .draw()?;
-            grid.draw(&mut chart, self.engine)?;
-            draw_bins(&mut chart, &binned(self.rows, &grid))?;
-            draw_legend(&mut chart, 0.85)?;
+            let (w, _) = area.dim_in_pixel();
+            let (main, bar) = area.split_horizontally(w as i32 - px(BAR_PT));
+            let mut chart = map_chart(&main, &grid)?;
+            grid.draw(&mut chart)?;
+            draw_bins(&mut chart, &bins)?;
             grid.draw_colour_bar(&bar)?;
         }
+        legend.draw(&key)?;
         Ok(())
     }
 }
@@ -116,13 +136,12 @@ fn binned(rows: &[TrajectoryRow], grid: &MapGrid) -> Vec<Bin> {
     out
 }
 
-/// Dot radius for `n` of `max` stages: area ∝ n.
-fn radius(n: usize, max: usize) -> i32 {
-    (2.5 + 11.0 * (n as f64 / max.max(1) as f64).sqrt()).round() as i32
+/// Dot size for `n` of `max` stages, pt: area ∝ n.
+fn dot_pt(n: usize, max: usize) -> f64 {
+    1.6 + 7.0 * (n as f64 / max.max(1) as f64).sqrt()
 }
 
-/// The bins as dots (area ∝ stages), with a legend entry per engine use
-/// (its seconds) and one for the dot size.
+/// The bins as dots (area ∝ stages), outlined so that overlapping dots stay apart.
 fn draw_bins<DB: DrawingBackend>(
     chart: &mut HouseChart<'_, DB, Range<f64>, Range<f64>>,
     bins: &[Bin],
@@ -131,32 +150,14 @@ where
     DB::ErrorType: 'static,
 {
     let max = bins.first().map_or(1, |b| b.stages);
+    let plot = chart.plotting_area();
     for b in bins {
         let (c, _) = use_style(b.engine_use);
-        let (p, r) = ((b.speed, b.torque), radius(b.stages, max));
-        chart.draw_series([
-            Circle::new(p, r, c.mix(0.8).filled()),
-            Circle::new(p, r, BLACK.stroke_width(1)),
-        ])?;
+        let m = Marker {
+            stroke_pt: 0.35,
+            ..Marker::filled(Shape::Circle, dot_pt(b.stages, max), c.mix(0.8))
+        };
+        m.draw(plot, (b.speed, b.torque), (0, 0))?;
     }
-    let mut uses: Vec<EngineUse> = bins.iter().map(|b| b.engine_use).collect();
-    uses.sort();
-    uses.dedup();
-    for u in uses {
-        let (c, text) = use_style(u);
-        let secs: usize = bins
-            .iter()
-            .filter(|b| b.engine_use == u)
-            .map(|b| b.stages)
-            .sum();
-        chart
-            .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
-            .label(format!("{text} ({secs} s)"))
-            .legend(move |(x, y)| Circle::new((x + 11, y), 6, c.filled()));
-    }
-    chart
-        .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
-        .label(format!("dot area ∝ time at the point (largest {max} s)"))
-        .legend(|(x, y)| Circle::new((x + 11, y), 6, BLACK.stroke_width(1)));
     Ok(())
 }

@@ -1,5 +1,5 @@
 //! Figures of traced calibrations, each written as SVG and PNG
-//! ([`write_svg_and_png`]): engine operating points on the efficiency and
+//! ([`write_figure`]): engine operating points on the efficiency and
 //! NOx maps (dot area ∝ time at the point, colour by how the engine is used,
 //! as in the paper's highway figure), the parallel-mode torque split against
 //! the torque request (the paper's mountain figure), SoC over time, and the
@@ -11,7 +11,7 @@ mod maps;
 pub use charts::{Bar, EvEnergy, Series, SocFigure, TorqueSplit};
 pub use maps::EnginePoints;
 
-use super::figure::write_svg_and_png;
+use super::figure::write_figure;
 use super::plots::PlotError;
 use crate::components::Engine;
 use crate::trajectory::files::TrajectoryFolder;
@@ -46,7 +46,7 @@ pub fn plot_folder(
     let mut written = Vec::new();
     for (t, rows) in f.all() {
         let stem = out.join(format!("{}_{}_{}_engine", f.mission(), t.arch, t.strategy));
-        written.extend(write_svg_and_png(&stem, &f.engine_points(engine, t, rows))?);
+        written.extend(write_figure(&stem, &f.engine_points(engine, t, rows))?);
     }
     for a in f
         .archs
@@ -54,12 +54,12 @@ pub fn plot_folder(
         .filter(|a| matches!(a, Arch::Parallel | Arch::Mixed))
     {
         let stem = out.join(format!("{}_{a}_torque_split", f.mission()));
-        written.extend(write_svg_and_png(&stem, &f.torque_split(*a))?);
+        written.extend(write_figure(&stem, &f.torque_split(*a))?);
     }
     let stem = out.join(format!("{}_soc", f.mission()));
-    written.extend(write_svg_and_png(&stem, &f.soc())?);
+    written.extend(write_figure(&stem, &f.soc())?);
     let stem = out.join(format!("{}_ev_energy", f.mission()));
-    written.extend(write_svg_and_png(&stem, &f.ev_energy())?);
+    written.extend(write_figure(&stem, &f.ev_energy())?);
     Ok(written)
 }
 
