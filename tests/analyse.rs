@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{h2hev, COARSE_GRID, FEW_POINTS};
+use common::{h2hev, print_figure, COARSE_GRID, FEW_POINTS};
 use h2hev::cycle::Cycle;
 use predicates::str::contains;
 use std::path::{Path, PathBuf};
@@ -193,7 +193,14 @@ fn analyse_two_cities_numbers_files_determinism_and_errors() {
             assert!(bytes.starts_with(b"<svg"), "{}", p.display());
         }
     }
-    assert!(out.join("figures/kpi_dh2.png").is_file());
+    let boxes = print_figure(&out.join("figures/kpi_dh2"), 1050);
+    assert_eq!(
+        boxes.matches(">\nn = 12\n</text>").count(),
+        1,
+        "the count above the box"
+    );
+    let cloud = print_figure(&out.join("figures/fronts_mixed"), 1050);
+    assert!(cloud.contains("median front"));
 
     // Same bytes on one thread.
     let one = f.root.join("an1");

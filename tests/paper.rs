@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{h2hev, COARSE_GRID, FEW_POINTS};
+use common::{h2hev, print_figure, COARSE_GRID, FEW_POINTS};
 use predicates::str::contains;
 
 #[test]
@@ -49,9 +49,8 @@ fn paper_writes_the_report_with_table5_rows_and_plots() {
     }
     assert!(readme.contains("-16.8"), "the paper's −16.8 % is missing");
     for key in ["wltc", "urban", "real_driving", "mountain", "highway"] {
-        let svg = out.join("plots").join(format!("{key}_tradeoff.svg"));
-        let text = std::fs::read_to_string(&svg).unwrap();
-        assert!(text.contains("<svg"), "{} is not an SVG", svg.display());
+        let text = print_figure(&out.join("plots").join(format!("{key}_tradeoff")), 1050);
+        assert!(text.contains("S★: least H2"), "{key}: S★ in the legend");
         assert!(readme.contains(&format!("plots/{key}_tradeoff.svg")));
         for arch in ["mixed", "series", "parallel"] {
             assert!(out

@@ -3,7 +3,9 @@
 
 mod common;
 
-use common::{h2hev, mission_set, read, study, COARSE_GRID, FEW_POINTS};
+use common::{
+    h2hev, mission_set, print_figure, read, study, svg_text_count, COARSE_GRID, FEW_POINTS,
+};
 use predicates::str::contains;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -376,15 +378,37 @@ fn plots_of_a_study_are_written() {
         .arg(&plots)
         .arg("--fronts")
         .assert()
-        .success();
-    for f in [
-        "hist_dh2.svg",
-        "dh2_vs_mean_speed.svg",
-        "fronts/m01_tradeoff.svg",
-    ] {
-        let svg = read(&plots.join(f));
-        assert!(svg.starts_with("<svg") && svg.contains("</svg>"), "{f}");
+        .success()
+        .stderr(contains("figure files (SVG and PNG)"));
+    let hist = print_figure(&plots.join("hist_dh2"), 1050);
+    assert!(svg_text_count(&hist, "median") == 1 && svg_text_count(&hist, "mean") == 1);
+    let scatter = print_figure(&plots.join("dh2_vs_mean_speed"), 1050);
+    assert!(
+        scatter.contains("mixed: r = "),
+        "trend line with Pearson's r"
+    );
+    let front = print_figure(&plots.join("fronts/m01_tradeoff"), 1050);
+    for label in ["S★: least H2", "S■: least NOx", "base vehicle (1, 1)"] {
+        assert_eq!(svg_text_count(&front, label), 1, "{label}");
     }
+    assert!(
+        svg_text_count(&front, "1") <= 1,
+        "the tick 1 is labelled once"
+    );
+    // S▲ is marked (and in the legend) on the fronts where it is reachable.
+    let rows = read(&out.join("missions.csv"));
+    let mut csv = csv::Reader::from_reader(rows.as_bytes());
+    let head = csv.headers().unwrap().clone();
+    let col = |n: &str| head.iter().position(|h| h == n).unwrap();
+    let (id, tri) = (col("mission_id"), col("s_tri_reachable"));
+    let mut reachable = 0;
+    for r in csv.records().map(Result::unwrap) {
+        let svg = read(&plots.join(format!("fronts/{}_tradeoff.svg", &r[id])));
+        let marked = svg_text_count(&svg, "S▲: NOx = 0.1·NOx₀");
+        reachable += usize::from(&r[tri] == "true");
+        assert_eq!(marked, usize::from(&r[tri] == "true"), "{}", &r[id]);
+    }
+    assert!(reachable > 0, "the fixture has a front that reaches S▲");
     let one = plots.join("m02.svg");
     h2hev()
         .args(["plot", "front"])
@@ -393,7 +417,7 @@ fn plots_of_a_study_are_written() {
         .arg(&one)
         .assert()
         .success();
-    assert!(read(&one).contains("</svg>"));
+    print_figure(&one, 1050);
     assert!(
         !out.join("plots").exists(),
         "plot front writes only to --out, never into the study folder"
@@ -415,5 +439,16 @@ fn plots_of_a_study_are_written() {
         .args(FEW_POINTS)
         .assert()
         .success();
-    assert!(read(&eng).contains("full load"));
+    let map = print_figure(&eng, 1050);
+    assert!(map.contains("full load") && map.contains("ṁ_NOx = 2 mg/s"));
+    // The heat map and its colour bar are two bitmaps, not thousands of cells.
+    assert_eq!(map.matches("<image").count(), 2);
+    assert!(map.contains("href=\"data:image/png;base64,"));
+    assert!(
+        map.matches("<rect").count() < 10,
+        "{} rectangles",
+        map.matches("<rect").count()
+    );
+    // The 2 mg/s contour (PINK_A400) is drawn.
+    assert!(map.contains("stroke=\"#F50057\""), "no 2 mg/s contour");
 }

@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{h2hev, COARSE_GRID, FEW_POINTS};
+use common::{h2hev, print_figure, COARSE_GRID, FEW_POINTS};
 use predicates::str::contains;
 use std::path::Path;
 
@@ -160,13 +160,13 @@ fn front_trajectories_have_one_row_per_stage_and_the_totals_of_the_front_and_plo
     }
     assert_eq!(names.len(), 19);
     for n in names {
-        let svg = std::fs::read_to_string(plots.join(format!("{n}.svg"))).unwrap();
-        assert!(svg.starts_with("<svg") && svg.contains("</svg>"), "{n}.svg");
-        let png = std::fs::read(plots.join(format!("{n}.png"))).unwrap();
-        assert!(
-            png.starts_with(b"\x89PNG\r\n\x1a\n") && png.len() > 10_000,
-            "{n}.png"
-        );
+        // Engine maps, torque splits and SoC span the page (7.16 in), EV
+        // energy of 15 bars too.
+        let svg = print_figure(&plots.join(&n), 2148);
+        if n.ends_with("_engine") {
+            // Two heat maps and two colour bars, each one bitmap.
+            assert_eq!(svg.matches("<image").count(), 4, "{n}");
+        }
     }
     assert!(
         !plots.join("short_series_torque_split.svg").exists(),

@@ -128,9 +128,9 @@ fn kpi_boxes(studies: &[Study], stats: &[KpiStats], kpi: KpiColumn) -> KpiBoxes 
             };
             let m = &st.summary;
             let label = if several_archs {
-                format!("{} {arch} (n = {})", s.label, m.n)
+                format!("{} {arch}", s.label)
             } else {
-                format!("{} (n = {})", s.label, m.n)
+                s.label.clone()
             };
             groups.push(BoxGroup {
                 label,

@@ -209,9 +209,11 @@ fn wltc_section(o: &mut String, res: &PaperResults, t: &ReportTables) {
     let _ = writeln!(
         o,
         "![H2–NOx trade-off on WLTC](plots/wltc_tradeoff.svg)\n\n\
-         [plots/wltc_tradeoff.svg](plots/wltc_tradeoff.svg): normalised fronts (x: NOx/NOx₀, \
-         log scale; y: H2/H2₀), the base vehicle at (1, 1), S★ (least H2), S▲ \
-         (NOx = 0.1·NOx₀) and S■ (least NOx).\n"
+         [plots/wltc_tradeoff.svg](plots/wltc_tradeoff.svg) \
+         ([PNG, 300 dpi](plots/wltc_tradeoff.png)): normalised fronts (x: NOx/NOx₀, \
+         log scale; y: H2/H2₀), the base vehicle at (1, 1), S★ (least H2), S⁻⁻ \
+         (NOx = NOx₀), S▲ (NOx = 0.1·NOx₀) and S■ (least NOx); hollow points are \
+         solved but not Pareto-optimal.\n"
     );
     let _ = writeln!(o, "{}", t.equal_nox.render(Format::Markdown));
     let _ = writeln!(
@@ -347,7 +349,8 @@ pub fn render_readme(study: &PaperStudy, command: &str, t: &ReportTables) -> Str
          `distributions.csv`, `conventions.csv`, `before_after.csv`: the tables above.\n\
          - `fronts/<cycle>_<arch>.csv`: every solved point \
          (`weight,h2_g,nox_g,h2_norm,nox_norm,final_soc,pareto`).\n\
-         - `plots/<cycle>_tradeoff.svg`: the trade-off figure of each cycle.\n\
+         - `plots/<cycle>_tradeoff.svg` and `.png`: the trade-off figure of each cycle \
+         (one journal column, 3.5 in wide; the PNG at 300 dpi).\n\
          - `manifest.json`: version, convention, settings, vehicle parameters, cycle hashes \
          and features, per-front cost (points, DP transitions, wall time), the mission sets."
     );

@@ -104,10 +104,22 @@ pub(crate) fn titled<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
+    titled_in(area, title, TITLE_PT)
+}
+
+/// [`titled`] in `points` pt (the captions of panels).
+pub(crate) fn titled_in<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    title: &str,
+    points: f64,
+) -> DrawResult<DrawingArea<DB, Shift>>
+where
+    DB::ErrorType: 'static,
+{
     if title.is_empty() {
         return Ok(area.clone());
     }
-    let style = text(TITLE_PT);
+    let style = text(points);
     let (w, _) = area.dim_in_pixel();
     let fits = |s: &str| {
         style
@@ -125,7 +137,7 @@ where
             _ => lines.push(word.to_string()),
         }
     }
-    let line_h = px(TITLE_PT * 1.3);
+    let line_h = px(points * 1.3);
     let centred = style.pos(Pos::new(HPos::Center, VPos::Top));
     for (i, l) in lines.iter().enumerate() {
         let at = (w as i32 / 2, px(3.0) + i as i32 * line_h);

@@ -180,17 +180,23 @@ impl<'e> MapGrid<'e> {
         [f(c.0), f(c.1), f(c.2)]
     }
 
-    /// The RGB pixels of the map over `w` × `h` pixels (white above full load).
+    /// The RGB pixels of the map over `w` × `h` pixels (white above full
+    /// load), sampled at every second pixel in both directions (a smooth
+    /// map; the full-load curve is drawn over its edge).
     fn raster(&self, (w, h): (u32, u32)) -> Vec<u8> {
+        let (sw, sh) = (w.div_ceil(2), h.div_ceil(2));
+        let samples: Vec<[u8; 3]> = (0..sh)
+            .flat_map(|j| (0..sw).map(move |i| (i, j)))
+            .map(|(i, j)| {
+                let t = self.t1 * (1.0 - (f64::from(2 * j) + 1.0) / f64::from(h));
+                let s = self.w0 + (self.w1 - self.w0) * (f64::from(2 * i) + 1.0) / f64::from(w);
+                self.value(s, t).map_or([255; 3], |v| self.color(self.frac(v)))
+            })
+            .collect();
         let mut buf = Vec::with_capacity(w as usize * h as usize * 3);
         for j in 0..h {
-            let t = self.t1 * (1.0 - (f64::from(j) + 0.5) / f64::from(h));
             for i in 0..w {
-                let s = self.w0 + (self.w1 - self.w0) * (f64::from(i) + 0.5) / f64::from(w);
-                let rgb = self
-                    .value(s, t)
-                    .map_or([255; 3], |v| self.color(self.frac(v)));
-                buf.extend_from_slice(&rgb);
+                buf.extend_from_slice(&samples[((j / 2) * sw + i / 2) as usize]);
             }
         }
         buf
@@ -445,5 +451,51 @@ impl Figure for EngineMap<'_> {
         grid.draw_colour_bar(&bar)?;
         legend.draw(&key)?;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::vehicle::VehicleParams;
+
+    #[test]
+    fn the_nox_contour_lies_at_2_mg_per_s_inside_the_map() {
+        let params = VehicleParams::default();
+        let grid = MapGrid::new(&params.engine, MapKind::Nox, FULL);
+        let lines = grid.nox_contour();
+        let n: usize = lines.iter().map(Vec::len).sum();
+        assert!(n > 50, "{n} contour points");
+        for &(w, t) in lines.iter().flatten() {
+            assert!(
+                w > grid.w0 && w < grid.w1 && t > 0.0 && t < grid.t1,
+                "({w}, {t})"
+            );
+            let tmax = params.engine.max_torque(w).unwrap();
+            if t < tmax - 5.0 {
+                let mg = params.engine.nox_rate_gps(w, t).unwrap() * 1e3;
+                // Within a sixth of a decade of 2 mg/s (linear interpolation on log ṁ_NOx).
+                assert!(
+                    (mg / NOX_CONTOUR_MGPS).log10().abs() < 0.17,
+                    "{mg} mg/s at ({w}, {t})"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_raster_is_white_above_full_load_and_coloured_below() {
+        let params = VehicleParams::default();
+        let grid = MapGrid::new(&params.engine, MapKind::Efficiency, FULL);
+        let (w, h) = (40u32, 30u32);
+        let px = grid.raster((w, h));
+        assert_eq!(px.len(), (w * h * 3) as usize);
+        let at = |i: u32, j: u32| &px[((j * w + i) * 3) as usize..((j * w + i) * 3 + 3) as usize];
+        assert_eq!(
+            at(w - 1, 0),
+            [255, 255, 255],
+            "above full load at top right"
+        );
+        assert_ne!(at(w / 2, h - 1), [255, 255, 255], "low load is on the map");
     }
 }

@@ -140,8 +140,12 @@ impl Figure for Histogram {
         for (arch, v) in &self.groups {
             let s = summarize(v);
             let c = arch_color(*arch);
-            median_line(c).draw(plot, vec![(s.p50, 0.0), (s.p50, y1)])?;
-            mean_line(c).draw(plot, vec![(s.mean, 0.0), (s.mean, y1)])?;
+            // On a white casing, so that the lines stand out on the bars.
+            for (x, line) in [(s.p50, median_line(c)), (s.mean, mean_line(c))] {
+                let at = vec![(x, 0.0), (x, y1)];
+                Line::solid(WHITE, 2.6).draw(plot, at.clone())?;
+                line.draw(plot, at)?;
+            }
         }
         legend.draw(&key)?;
         Ok(())

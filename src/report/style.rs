@@ -111,14 +111,14 @@ pub enum Shape {
     Cross,
 }
 
-/// A marker: shape, size (pt across), fill (hollow: white) and outline.
+/// A marker: shape, size (pt across), fill (hollow: none) and outline.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Marker {
     /// Shape.
     pub shape: Shape,
     /// Size across, pt.
     pub size_pt: f64,
-    /// Fill; `None` draws a hollow marker (white inside).
+    /// Fill; `None` draws a hollow marker (only its outline).
     pub fill: Option<RGBAColor>,
     /// Outline colour.
     pub stroke: RGBAColor,
@@ -138,7 +138,7 @@ impl Marker {
         }
     }
 
-    /// A hollow marker (white inside) outlined in `stroke`.
+    /// A hollow marker (no fill) outlined in `stroke`.
     pub fn hollow(shape: Shape, size_pt: f64, stroke: impl Color) -> Self {
         Self {
             shape,
@@ -167,7 +167,7 @@ impl Marker {
     {
         let r = self.radius_px();
         let (dx, dy) = offset;
-        let fill = self.fill.unwrap_or(WHITE.to_rgba()).filled();
+        let fill = self.fill.map(|c| c.filled());
         let line = self.stroke.stroke_width(px(self.stroke_pt).max(1) as u32);
         let o = || EmptyElement::at(at.clone());
         let poly = |k: &[(i32, i32)]| -> Vec<(i32, i32)> {
@@ -175,12 +175,16 @@ impl Marker {
         };
         match self.shape {
             Shape::Circle => {
-                area.draw(&(o() + Circle::new((dx, dy), r, fill)))?;
+                if let Some(fill) = fill {
+                    area.draw(&(o() + Circle::new((dx, dy), r, fill)))?;
+                }
                 area.draw(&(o() + Circle::new((dx, dy), r, line)))?;
             }
             Shape::Square => {
                 let corners = [(dx - r, dy - r), (dx + r, dy + r)];
-                area.draw(&(o() + Rectangle::new(corners, fill)))?;
+                if let Some(fill) = fill {
+                    area.draw(&(o() + Rectangle::new(corners, fill)))?;
+                }
                 area.draw(&(o() + Rectangle::new(corners, line)))?;
             }
             Shape::Triangle | Shape::Diamond => {
@@ -191,7 +195,9 @@ impl Marker {
                 };
                 let mut ring = pts.clone();
                 ring.push(pts[0]);
-                area.draw(&(o() + Polygon::new(pts, fill)))?;
+                if let Some(fill) = fill {
+                    area.draw(&(o() + Polygon::new(pts, fill)))?;
+                }
                 area.draw(&(o() + PathElement::new(ring, line)))?;
             }
             Shape::Cross => {

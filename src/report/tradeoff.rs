@@ -70,7 +70,12 @@ impl Tradeoff {
             let dot = Marker::filled(Shape::Circle, 2.4, arch_color(s.arch));
             l.add(Swatch::LineMarker(arch_line(s.arch), dot), s.arch.name());
         }
-        if self.series.iter().any(|s| !s.dominated.is_empty()) {
+        let (_, y1) = y_window(&self.series, self.points());
+        if self
+            .series
+            .iter()
+            .any(|s| s.dominated.iter().any(|p| p.1 <= y1))
+        {
             let hollow = Marker::hollow(Shape::Circle, 3.4, BLACK.mix(0.7));
             l.add(Swatch::Marker(hollow), "not Pareto-optimal");
         }

@@ -110,3 +110,51 @@ pub fn study(inputs: &[&Path], out: &Path, extra: &[&str]) -> assert_cmd::assert
 pub fn read(p: &Path) -> String {
     std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
+
+/// Checks that `<stem>.svg` and `<stem>.png` are one figure at print size
+/// (`width_px` wide at 300 dpi: the SVG's width in inches and the PNG's
+/// pixels and pHYs resolution); returns the SVG.
+#[allow(dead_code)] // not every test crate uses it
+pub fn print_figure(stem: &Path, width_px: u32) -> String {
+    let svg_path = stem.with_extension("svg");
+    let svg = std::fs::read_to_string(&svg_path)
+        .unwrap_or_else(|e| panic!("{}: {e}", svg_path.display()));
+    let inches = format!("<svg width=\"{:.3}in\"", f64::from(width_px) / 300.0);
+    assert!(
+        svg.starts_with(&inches),
+        "{}: {}",
+        svg_path.display(),
+        &svg[..60.min(svg.len())]
+    );
+    assert!(svg.trim_end().ends_with("</svg>"), "{}", svg_path.display());
+    let png_path = stem.with_extension("png");
+    let file =
+        std::fs::File::open(&png_path).unwrap_or_else(|e| panic!("{}: {e}", png_path.display()));
+    let reader = png::Decoder::new(file).read_info().unwrap();
+    let info = reader.info();
+    assert_eq!(info.width, width_px, "{}", png_path.display());
+    let (_, h) = svg_view_box(&svg);
+    assert_eq!(
+        info.height,
+        h,
+        "{}: PNG and SVG of one size",
+        png_path.display()
+    );
+    let dims = info.pixel_dims.expect("pHYs");
+    assert_eq!((dims.xppu, dims.yppu), (11811, 11811), "300 dpi");
+    svg
+}
+
+/// Width and height of an SVG's view box.
+#[allow(dead_code)] // not every test crate uses it
+pub fn svg_view_box(svg: &str) -> (u32, u32) {
+    let vb = svg.split("viewBox=\"0 0 ").nth(1).expect("a view box");
+    let mut it = vb.split(['"', ' ']).map(|x| x.parse::<u32>().unwrap());
+    (it.next().unwrap(), it.next().unwrap())
+}
+
+/// How often `label` is drawn as a whole text element of an SVG.
+#[allow(dead_code)] // not every test crate uses it
+pub fn svg_text_count(svg: &str, label: &str) -> usize {
+    svg.matches(&format!(">\n{label}\n</text>")).count()
+}

@@ -1,7 +1,7 @@
 //! The parallel-mode torque split, SoC over time and EV-mode energy of traced calibrations.
 
 use super::strategy_color;
-use crate::report::axes::{fmt_tick, house_chart, house_mesh, titled};
+use crate::report::axes::{fmt_tick, house_chart, house_mesh, titled, titled_in};
 use crate::report::figure::{split_legend, Figure, PrintSize, COLUMN_IN, PAGE_IN};
 use crate::report::plots::DrawResult;
 use crate::report::style::{text, Legend, Line, Marker, Shape, Swatch, TEXT_PT};
@@ -86,7 +86,8 @@ impl Figure for TorqueSplit<'_> {
         let diagonal = (x0.max(y0), x1.min(y1));
         for (area, (label, rows)) in body.split_evenly(self.grid()).iter().zip(&self.panels) {
             let pts: Vec<&TrajectoryRow> = rows.iter().filter(|r| r.mode == 2).collect();
-            let area = titled(area, &format!("{label}: {} s in parallel mode", pts.len()))?;
+            let caption = format!("{label}: {} s parallel", pts.len());
+            let area = titled_in(area, &caption, TEXT_PT)?;
             let mut chart = house_chart(&area, 4.6 * TEXT_PT, x0..x1, y0..y1)?;
             house_mesh(
                 chart
@@ -130,7 +131,7 @@ pub struct Series<'a> {
 }
 
 fn soc_line(index: usize) -> Line {
-    Line::solid(strategy_color(index), 1.0)
+    Line::solid(strategy_color(index), 0.7)
 }
 
 /// SoC over time, one panel per architecture, one line per calibration,
