@@ -406,7 +406,7 @@ def generate_own(own: OwnDemand, seed: int, missions: int, duration_s: float,
     check_unique_ids(done)
     return {"network": own.name, "seed": seed, "dropped_teleported": len(state.teleported),
             "dropped_unfinished": len(state.traces) - len(state.finished) - len(state.teleported),
-            "dropped_hard_braking": len(harsh), "simulated_s": simulated,
+            "dropped_hard_braking": len(harsh), "simulated_s": simulated, "runs": 1,
             "metadata": extra_metadata(own.name, driver, user_vtype, own.source),
             "missions": [mission_record(v, state.routes[v], state.traces[v]) for v in done]}
 

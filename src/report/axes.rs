@@ -67,11 +67,11 @@ pub(crate) fn fmt_tick(x: f64) -> String {
 
 /// Ticks of a log axis over `[lo, hi]`: labelled ticks at the decades (and
 /// at 2 and 5 times them when the axis spans less than 2.5 decades, also 3
-/// below 1.2 decades) and unlabelled ticks at the other multiples 1…9 of
+/// below 1.3 decades) and unlabelled ticks at the other multiples 1…9 of
 /// each decade. Each value occurs once.
 pub(crate) fn log_ticks(lo: f64, hi: f64) -> (Vec<f64>, Vec<f64>) {
     let decades = (hi / lo).log10();
-    let labelled: &[u32] = if decades < 1.2 {
+    let labelled: &[u32] = if decades < 1.3 {
         &[1, 2, 3, 5]
     } else if decades < 2.5 {
         &[1, 2, 5]
