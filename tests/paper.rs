@@ -79,10 +79,16 @@ fn paper_writes_the_report_with_table5_rows_and_plots() {
         "the landed urban ΔH2_add 9.9 % is missing from README.md"
     );
     let ba = csv_rows(&out.join("before_after.csv"));
-    let urban = ba.iter().find(|r| r["cycle_arch"] == "urban cycle, mixed").unwrap();
+    let urban = ba
+        .iter()
+        .find(|r| r["cycle_arch"] == "urban cycle, mixed")
+        .unwrap();
     assert_eq!(urban["dh2_add_pct_before"], "9.9", "{urban:?}");
     assert_eq!(urban["paper_dh2_pct"], "61.2", "{urban:?}");
-    let series = ba.iter().find(|r| r["cycle_arch"] == "urban cycle, series").unwrap();
+    let series = ba
+        .iter()
+        .find(|r| r["cycle_arch"] == "urban cycle, series")
+        .unwrap();
     assert_eq!(series["paper_dh2_pct"], "", "no paper value: an empty cell");
     let t5 = csv_rows(&out.join("table5.csv"));
     let t5_series = t5.iter().find(|r| r["arch"] == "series").unwrap();
@@ -110,7 +116,10 @@ fn csv_rows(path: &std::path::Path) -> Vec<std::collections::HashMap<String, Str
     rdr.records()
         .map(|r| {
             let r = r.unwrap();
-            head.iter().map(String::from).zip(r.iter().map(String::from)).collect()
+            head.iter()
+                .map(String::from)
+                .zip(r.iter().map(String::from))
+                .collect()
         })
         .collect()
 }

@@ -356,10 +356,7 @@ fn table_on_known_rows_gives_independently_computed_numbers() {
         .assert()
         .success();
     let tex = String::from_utf8(tex.get_output().stdout.clone()).unwrap();
-    assert!(
-        tex.contains("h1 & mixed & 18.5$^\\blacksquare$"),
-        "{tex}"
-    );
+    assert!(tex.contains("h1 & mixed & 18.5$^\\blacksquare$"), "{tex}");
 }
 
 #[test]

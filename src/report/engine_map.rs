@@ -190,7 +190,8 @@ impl<'e> MapGrid<'e> {
             .map(|(i, j)| {
                 let t = self.t1 * (1.0 - (f64::from(2 * j) + 1.0) / f64::from(h));
                 let s = self.w0 + (self.w1 - self.w0) * (f64::from(2 * i) + 1.0) / f64::from(w);
-                self.value(s, t).map_or([255; 3], |v| self.color(self.frac(v)))
+                self.value(s, t)
+                    .map_or([255; 3], |v| self.color(self.frac(v)))
             })
             .collect();
         let mut buf = Vec::with_capacity(w as usize * h as usize * 3);

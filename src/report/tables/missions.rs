@@ -71,9 +71,7 @@ mod tests {
         );
         let tex = kpi_table(&rows).render(Format::Tex);
         assert!(
-            tex.contains(
-                "hw & mixed & 18.5$^\\blacksquare$ & -17.0$^\\blacksquare$ & 71.6 \\\\"
-            ),
+            tex.contains("hw & mixed & 18.5$^\\blacksquare$ & -17.0$^\\blacksquare$ & 71.6 \\\\"),
             "{tex}"
         );
         assert!(tex.contains("\\begin{tabular}{llrrr}"), "{tex}");

@@ -302,7 +302,12 @@ mod tests {
                     Cell::Num(0.0, 0),
                     Cell::Num(2.0, 0),
                 ],
-                vec![Cell::Missing, Cell::Missing, Cell::Num(f64::NAN, 1), Cell::Missing],
+                vec![
+                    Cell::Missing,
+                    Cell::Missing,
+                    Cell::Num(f64::NAN, 1),
+                    Cell::Missing,
+                ],
             ],
         };
         assert_eq!(t.render(Format::Csv), "x,lo,hi\n1.3,0,2\n,,\n");
