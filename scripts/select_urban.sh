@@ -7,7 +7,10 @@
 #   bash scripts/select_urban.sh [--write]
 #
 # Needs the SUMO environment (bash scripts/setup.sh) and a binary built with
-# `cargo build --release --features sumo`.
+# `cargo build --release --features sumo`. The committed file comes from the
+# generator of commit 07c1ba6: run this in a checkout of that commit (see
+# "Generator version" in cycles/PROVENANCE.md); the block generator of later
+# commits gives other missions for the same seed.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 

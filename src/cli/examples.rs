@@ -38,7 +38,7 @@ Examples:
   h2hev cycles generate --network monaco --missions 20 --seed 1 --out missions
   # Replace the set by 40 missions; the first 20 files stay byte for byte the same:
   h2hev cycles generate --network monaco --missions 40 --seed 1 --out missions --force
-  # Ten missions over the Port d'Envalira and back, as cycles/andorra_pass/ (minutes):
+  # Ten missions over the Port d'Envalira and back, with the options of cycles/andorra_pass/ (minutes):
   h2hev cycles generate --network andorra --missions 10 --seed 1 --demand 0.05 --from 1.5212,42.5069,1000 --via \"1.7194,42.5402;1.7318,42.5445;1.7194,42.5402\" --to 1.4921,42.4667,500 --out andorra_pass
   # Every driver with the EIDM car-following model and a 1.2 s headway (minutes):
   h2hev cycles generate --network monaco --missions 5 --seed 2 --car-following eidm --tau 1.2 --out eidm
