@@ -6,7 +6,9 @@
 
 #![cfg(feature = "sumo")]
 
-use assert_cmd::Command;
+mod common;
+
+use common::{fresh_dir, h2hev_in_repo as h2hev, repo};
 use h2hev::cycle::Cycle;
 use predicates::prelude::PredicateBooleanExt;
 use predicates::str::contains;
@@ -18,23 +20,9 @@ const ANDORRA_OSM: &str = "tests/fixtures/osm/andorra_la_vella.osm.gz";
 const MONACO_TIF: &str = "sumo-networks/monaco/source/N43E007_srtm3v21_voidfilled.tif";
 const ANDORRA_HGT: &str = "sumo-networks/andorra/source/N42E001.hgt.zip";
 
-fn repo() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn h2hev() -> Command {
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_h2hev"));
-    cmd.current_dir(repo());
-    cmd
-}
-
-/// A fresh folder under the test target folder.
+/// A fresh output folder under the test target folder.
 fn out_dir(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join("network_build")
-        .join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
+    fresh_dir("network_build", name)
 }
 
 /// `h2hev network build --osm OSM --dem DEMS... --out OUT ARGS`.

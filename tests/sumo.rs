@@ -10,8 +10,7 @@
 
 mod common;
 
-use assert_cmd::Command;
-use common::on_a_terminal;
+use common::{fresh_dir, h2hev_in_repo as h2hev, on_a_terminal, repo};
 use h2hev::cycle::{Cycle, GradeOptions};
 use h2hev::sumo::{self, Request};
 use predicates::prelude::PredicateBooleanExt;
@@ -23,23 +22,9 @@ use std::sync::OnceLock;
 const MISSIONS: usize = 3;
 const DURATION: &str = "4500";
 
-fn repo() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn h2hev() -> Command {
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_h2hev"));
-    cmd.current_dir(repo());
-    cmd
-}
-
 /// A fresh output folder under the test target folder.
 fn out_dir(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join("sumo")
-        .join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
+    fresh_dir("sumo", name)
 }
 
 /// Runs `h2hev cycles generate --network NETWORK ARGS --out OUT`.

@@ -7,7 +7,9 @@
 
 #![cfg(feature = "sumo")]
 
-use assert_cmd::Command;
+mod common;
+
+use common::{fresh_dir, h2hev_in_repo as h2hev, repo};
 use h2hev::cycle::Cycle;
 use predicates::prelude::PredicateBooleanExt;
 use predicates::str::contains;
@@ -22,23 +24,9 @@ const ALL: [&str; 6] = ["car0", "car2", "f.0", "f.1", "f.2", "trip1"];
 /// `accel` of the vType in `VTYPE`, m/s².
 const VTYPE_ACCEL_MPS2: f64 = 1.2;
 
-fn repo() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn h2hev() -> Command {
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_h2hev"));
-    cmd.current_dir(repo());
-    cmd
-}
-
 /// A fresh output folder under the test target folder.
 fn out_dir(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join("sumo_own")
-        .join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
+    fresh_dir("sumo_own", name)
 }
 
 /// `h2hev cycles generate --seed 1 ARGS --out OUT`.

@@ -2,12 +2,36 @@
 
 use assert_cmd::Command;
 use h2hev::cycle::Cycle;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// The `h2hev` binary of this build.
 #[allow(dead_code)] // not every test crate uses it
 pub fn h2hev() -> Command {
     Command::cargo_bin("h2hev").expect("the binary is built")
+}
+
+/// The repository root (the crate's folder).
+#[allow(dead_code)] // not every test crate uses it
+pub fn repo() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The binary, run in the repository root (for commands that name its files).
+#[allow(dead_code)] // not every test crate uses it
+pub fn h2hev_in_repo() -> Command {
+    let mut cmd = h2hev();
+    cmd.current_dir(repo());
+    cmd
+}
+
+/// A fresh (removed) folder `<test tmp>/<group>/<name>`.
+#[allow(dead_code)] // not every test crate uses it
+pub fn fresh_dir(group: &str, name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(group)
+        .join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
 }
 
 /// A coarse DP and control grid: fast; the numbers are not the point.
