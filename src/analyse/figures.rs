@@ -118,13 +118,14 @@ impl Figure for KpiBoxes {
         house_mesh(
             chart
                 .configure_mesh()
-                .x_labels(k.max(1))
                 .disable_x_mesh()
                 .x_label_formatter(&name)
                 .y_desc(self.y_label.as_str())
                 .y_label_formatter(&|y| fmt_tick(*y)),
             0.12,
         )
+        // After the house mesh (six labels): one tick per group.
+        .x_labels(k.max(1))
         .draw()?;
         let plot = chart.plotting_area();
         let count = text(TEXT_PT).pos(Pos::new(HPos::Center, VPos::Top));
