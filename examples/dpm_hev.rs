@@ -9,7 +9,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .collect::<Result<_, _>>()?;
     let grids: Vec<(usize, usize)> = if args.is_empty() {
         vec![(61, 21)]
-    } else if args.len() % 2 == 0 {
+    } else if args.len().is_multiple_of(2) {
         args.chunks(2).map(|c| (c[0], c[1])).collect()
     } else {
         return Err("pass pairs of grid sizes: nx nu [nx nu ...]".into());

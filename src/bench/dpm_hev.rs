@@ -23,6 +23,10 @@ use crate::dp::{
     solve, Conventions, DpError, DpOptions, Problem, Stage, StateGrid, Termination, Transition,
 };
 
+mod battery;
+
+use battery::BatteryAt;
+
 /// The benchmark's README (problem statement and DPM conventions).
 pub const README: &str = include_str!("../../benchmarks/dpm-hev/README.md");
 /// The JN10-15 cycle: `k, speed_mps, accel_mps2, gear` at 1 Hz, 661 samples.
@@ -156,6 +160,8 @@ pub struct DpmHev {
     /// `operating[n * nu + c]`: drivetrain point of candidate `c` at stage
     /// `n`, None if infeasible.
     operating: Vec<Option<DrivetrainPoint>>,
+    /// The motor power of `operating`, NaN where infeasible.
+    motor_pwr_w: Vec<f64>,
 }
 
 impl DpmHev {
@@ -187,6 +193,7 @@ impl DpmHev {
             motor_efficiency,
             controls,
             operating: Vec::new(),
+            motor_pwr_w: Vec::new(),
         };
         let operating = (0..problem.samples.len())
             .flat_map(|n| {
@@ -195,6 +202,11 @@ impl DpmHev {
             })
             .collect();
         problem.operating = operating;
+        problem.motor_pwr_w = problem
+            .operating
+            .iter()
+            .map(|o| o.map_or(f64::NAN, |o| o.motor_pwr_w))
+            .collect();
         Ok(problem)
     }
 
@@ -288,23 +300,8 @@ impl DpmHev {
     /// `I_b = c·(V_oc − √(V_oc² − 4 R P_m))/(2R)`, `x' = x − I_b·T_s/Q`.
     #[inline]
     pub fn battery_next_soc(soc: f64, motor_pwr_w: f64) -> Option<f64> {
-        let voc = interp1_linear_extrap(&BATTERY_SOC, &BATTERY_VOC_V, soc);
-        let discharging = motor_pwr_w > 0.0;
-        let (r_tab, coulomb, i_max) = if discharging {
-            (&BATTERY_R_DIS_OHM, 1.0, BATTERY_IMAX_DIS_A)
-        } else {
-            (&BATTERY_R_CHG_OHM, 0.9, BATTERY_IMAX_CHG_A)
-        };
-        let r = interp1_linear_extrap(&BATTERY_SOC, r_tab, soc);
-        let disc = voc * voc - 4.0 * r * motor_pwr_w;
-        if disc < 0.0 {
-            return None;
-        }
-        let ib = coulomb * (voc - disc.sqrt()) / (2.0 * r);
-        if ib.abs() > i_max {
-            return None;
-        }
-        Some(soc - ib * TS_S / BATTERY_CAPACITY_AS)
+        let next = BatteryAt::new(soc).next_or_nan(motor_pwr_w);
+        (!next.is_nan()).then_some(next)
     }
 
     /// The whole model at sample `n`, control `u`, SoC `soc`; None if
@@ -356,6 +353,21 @@ impl Stage for DpmHevStage<'_> {
     #[inline]
     fn transition(&self, candidate: usize, state: f64) -> Option<Transition> {
         DpmHev::apply(self.operating[candidate]?, state)
+    }
+
+    /// The battery's tables are interpolated once for all candidates.
+    #[inline(always)]
+    fn transitions_from(&self, state: f64, next: &mut [f64], cost: &mut [f64]) {
+        let battery = BatteryAt::new(state);
+        let powers = &self.problem.motor_pwr_w[self.n * self.operating.len()..][..next.len()];
+        for ((n, &p), (g, op)) in next
+            .iter_mut()
+            .zip(powers)
+            .zip(cost.iter_mut().zip(self.operating))
+        {
+            *n = battery.next_or_nan(p);
+            *g = op.map_or(f64::INFINITY, |o| o.fuel_kg);
+        }
     }
 
     #[inline]

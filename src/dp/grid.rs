@@ -109,6 +109,12 @@ impl StateGrid {
         self.step
     }
 
+    /// `1 / step`, as [`StateGrid::locate`] uses it.
+    #[inline]
+    pub(super) fn inv_step(&self) -> f64 {
+        self.inv_step
+    }
+
     /// Number of grid points (at least 2).
     #[inline]
     pub fn len(&self) -> usize {
@@ -181,7 +187,7 @@ impl StateGrid {
 
     /// Linear interpolation of `values` at `x` clamped into `[lo, hi]`
     /// (DPM conventions: no special treatment of large values).
-    #[inline]
+    #[inline(always)]
     pub fn interp_clamped(&self, values: &[f64], x: f64) -> f64 {
         debug_assert_eq!(values.len(), self.points.len());
         let (i, t) = self.locate(x);

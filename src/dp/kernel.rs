@@ -10,20 +10,24 @@
 //! every vector width, and floating-point contraction into fused
 //! multiply-adds is never enabled by the compiler.
 
+use super::grid::StateGrid;
 use super::problem::{BatchCost, SharedStage, Stage};
 pub(super) use super::row::Target;
 use super::row::{accumulate, accumulate_shared, Row};
+use super::scan::best_dpm;
+#[cfg(target_arch = "x86_64")]
+use super::scan::best_dpm_avx512;
 
 /// The vector units the hot loop is compiled for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Unit {
+pub(super) enum Unit {
     Avx512,
     Avx2,
     Baseline,
 }
 
 /// The widest unit this CPU has every feature of (detected once, then cached by std).
-fn unit() -> Unit {
+pub(super) fn unit() -> Unit {
     #[cfg(target_arch = "x86_64")]
     {
         use std::arch::is_x86_feature_detected as has;
@@ -95,6 +99,79 @@ dispatched! {
     /// for all members (`points` is the whole grid).
     fn min_over_shared<S: SharedStage>(stage: &S, points: &[f64], targets: &mut [Target<'_>])
         = min_over_shared_any in min_over_shared_avx512, min_over_shared_avx2
+}
+
+/// DPM conventions: out_i = min_c Jt(x_i, c) and args_i its lowest argmin
+/// ([`best_dpm`]) for the grid points `first..first + out.len()`; with
+/// AVX-512 the candidates of a state are scanned eight at a time
+/// ([`best_dpm_avx512`], the same bits).
+pub(super) fn dpm_stage<S: Stage>(
+    stage: &S,
+    grid: &StateGrid,
+    next: &[f64],
+    my_inf: f64,
+    first: usize,
+    out: &mut [f64],
+    args: &mut [usize],
+) {
+    let ctx = (grid, next, my_inf, first);
+    match unit() {
+        // SAFETY: unit() found every feature this copy is compiled with.
+        #[cfg(target_arch = "x86_64")]
+        Unit::Avx512 => unsafe { dpm_stage_avx512(stage, ctx, out, args) },
+        // SAFETY: as above.
+        #[cfg(target_arch = "x86_64")]
+        Unit::Avx2 => unsafe { dpm_stage_avx2(stage, ctx, out, args) },
+        _ => dpm_stage_any(stage, ctx, out, args, best_dpm),
+    }
+}
+
+/// What a DPM stage reads: the grid, J_k+1 on it, `my_inf` and the first grid point.
+type DpmContext<'a> = (&'a StateGrid, &'a [f64], f64, usize);
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512dq,avx512vl,avx2,avx")]
+unsafe fn dpm_stage_avx512<S: Stage>(
+    stage: &S,
+    ctx: DpmContext<'_>,
+    out: &mut [f64],
+    args: &mut [usize],
+) {
+    // The closure inherits this copy's features, which `best_dpm_avx512`
+    // needs, so the call is safe here; the copy runs only where unit() found them.
+    dpm_stage_any(stage, ctx, out, args, |x, c, g, j, m| {
+        best_dpm_avx512(x, c, g, j, m)
+    })
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,avx")]
+unsafe fn dpm_stage_avx2<S: Stage>(
+    stage: &S,
+    ctx: DpmContext<'_>,
+    out: &mut [f64],
+    args: &mut [usize],
+) {
+    dpm_stage_any(stage, ctx, out, args, best_dpm)
+}
+
+/// The DPM loop: state by state, the candidates' transitions from
+/// [`Stage::transitions_from`], then the scan `best`.
+#[inline(always)]
+fn dpm_stage_any<S: Stage>(
+    stage: &S,
+    (grid, next, my_inf, first): DpmContext<'_>,
+    out: &mut [f64],
+    args: &mut [usize],
+    best: impl Fn(&[f64], &[f64], &StateGrid, &[f64], f64) -> (f64, usize),
+) {
+    let nc = stage.num_candidates();
+    let (mut x_next, mut cost) = (vec![0.0; nc], vec![0.0; nc]);
+    let states = &grid.points()[first..];
+    for ((o, a), &x) in out.iter_mut().zip(args.iter_mut()).zip(states) {
+        stage.transitions_from(x, &mut x_next, &mut cost);
+        (*o, *a) = best(&x_next, &cost, grid, next, my_inf);
+    }
 }
 
 /// The loop itself; inlined into each of the feature-specific copies.
@@ -252,7 +329,7 @@ mod tests {
         fn cost(&self, member: usize, c: usize) -> Option<f64> {
             let g = (c as f64 * 0.37).sin();
             match member {
-                0 => (c % 2 == 0).then_some(g),
+                0 => c.is_multiple_of(2).then_some(g),
                 _ => Some(2.0 * g),
             }
         }

@@ -17,6 +17,8 @@
 //! - [`forward`]: the forward pass on the true model ([`ForwardPass`]), one
 //!   loop for every convention, and its [`Termination`] reason;
 //! - `kernel`: the backward pass's hot loop, compiled per vector width;
+//! - `split`: a DPM-convention stage's states cut into parts that threads
+//!   compute at once;
 //! - [`solver`]: the options ([`DpOptions`], [`Conventions`]) and the runner
 //!   [`solve`], which returns a [`Solution`];
 //! - [`boundary`]: the final-state window by the boundary-line method;
@@ -66,6 +68,7 @@ pub mod reach;
 mod row;
 mod scan;
 pub mod solver;
+mod split;
 pub mod tables;
 
 pub use boundary::solve_with_final_window;

@@ -39,8 +39,9 @@ pub trait Problem: Sync {
     fn stage(&self, k: usize) -> Self::Stage<'_>;
 }
 
-/// One stage of a [`Problem`]: a finite set of control candidates.
-pub trait Stage {
+/// One stage of a [`Problem`]: a finite set of control candidates (shared
+/// by the threads that split the stage's states).
+pub trait Stage: Sync {
     /// Number of control candidates at this stage (may be zero).
     fn num_candidates(&self) -> usize;
 

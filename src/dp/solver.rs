@@ -34,9 +34,10 @@
 use super::error::DpError;
 use super::forward::{self, ForwardPass, Termination};
 use super::grid::StateGrid;
-use super::problem::{Problem, Stage, Transition};
+use super::problem::{Problem, Stage};
 use super::reach;
 use super::scan::best_strict;
+use super::split::dpm_stage_split;
 use super::tables::{CostToGo, Policy};
 
 /// Conventions of a solve: how infeasibility, the grid bounds and the forward
@@ -261,17 +262,6 @@ fn backward_strict<P: Problem>(
     ))
 }
 
-/// `Jt` of one arc under DPM conventions.
-#[inline(always)]
-fn arc_dpm(tr: Option<Transition>, grid: &StateGrid, next: &[f64], my_inf: f64) -> f64 {
-    match tr {
-        Some(t) if grid.contains(t.next_state) => {
-            (t.cost + grid.interp_clamped(next, t.next_state)).min(my_inf)
-        }
-        _ => my_inf,
-    }
-}
-
 struct DpmBackward {
     policy: Policy,
     j_first: Vec<f64>,
@@ -299,24 +289,14 @@ fn backward_dpm<P: Problem>(
     };
     let mut next = terminal.to_vec();
     let mut current = vec![0.0; n];
+    let mut args = vec![0; n];
     let mut evaluated = 0u64;
     for k in (0..n_stages).rev() {
         let stage = problem.stage(k);
         let nc = stage.num_candidates();
         policy.reserve_width(nc);
-        for (i, (out, &x)) in current.iter_mut().zip(grid.points()).enumerate() {
-            let mut best = f64::INFINITY;
-            let mut arg = 0;
-            for c in 0..nc {
-                let v = arc_dpm(stage.transition(c, x), grid, &next, my_inf);
-                if v < best {
-                    best = v;
-                    arg = c;
-                }
-            }
-            // No candidate at all: DPM would have nothing to take the minimum
-            // over; treat the point as infeasible.
-            *out = if nc == 0 { my_inf } else { best };
+        dpm_stage_split(&stage, grid, &next, my_inf, &mut current, &mut args);
+        for (i, &arg) in args.iter().enumerate() {
             policy.set(k, i, arg);
         }
         if let Some(t) = table.as_mut() {
