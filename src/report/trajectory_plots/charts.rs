@@ -130,8 +130,17 @@ pub struct Series<'a> {
     pub rows: &'a [TrajectoryRow],
 }
 
+/// The SoC line of strategy `index`: the first ones wider and solid, the
+/// later ones thinner and dashed on top, so that strategies with the same
+/// trajectory (S★ and S⁻⁻ where NOx★ ≤ NOx₀) stay visible.
 fn soc_line(index: usize) -> Line {
-    Line::solid(strategy_color(index), 0.7)
+    const DASHES: [Option<(f64, f64)>; 4] =
+        [None, Some((4.0, 2.0)), Some((1.2, 1.4)), Some((6.0, 1.5))];
+    let width = (1.6 - 0.35 * index as f64).max(0.6);
+    Line {
+        dash_pt: DASHES[index % DASHES.len()],
+        ..Line::solid(strategy_color(index), width)
+    }
 }
 
 /// SoC over time, one panel per architecture, one line per calibration,
