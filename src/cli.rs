@@ -639,6 +639,13 @@ pub struct BenchArgs {
     /// Repetitions (the median is reported).
     #[arg(long, default_value_t = 3)]
     pub repeat: usize,
+    /// Folder of the study-throughput set: its first --study-missions
+    /// missions by id are evaluated (mixed front, all threads) once.
+    #[arg(long, value_name = "DIR", default_value = "cycles/monaco_urban")]
+    pub study_set: PathBuf,
+    /// Missions of the study-throughput set (0: no study throughput).
+    #[arg(long, value_name = "N", default_value_t = 20)]
+    pub study_missions: usize,
 }
 
 /// Benchmark problems.

@@ -350,7 +350,8 @@ fn dpm_benchmark_prints_the_documented_fields() {
 
 #[test]
 fn dp_benchmark_prints_throughput_front_time_and_loop() {
-    let v = success_json(h2hev().args(["bench", "--repeat", "1", "--json"]));
+    let v =
+        success_json(h2hev().args(["bench", "--repeat", "1", "--study-missions", "2", "--json"]));
     let number = |k: &str| v[k].as_f64().unwrap_or_else(|| panic!("{k} missing"));
     assert!(number("transitions_per_s_per_core") > 0.0);
     assert!(number("single_weight_transitions_per_s_per_core") > 0.0);
@@ -364,4 +365,47 @@ fn dp_benchmark_prints_throughput_front_time_and_loop() {
     assert!(number("transitions_per_solve") <= number("soc_points") * number("candidates"));
     let kernel = v["kernel"].as_str().unwrap();
     assert!(["avx512", "avx2", "baseline"].contains(&kernel), "{kernel}");
+    // The study throughput on the first two missions of the committed set.
+    let study = &v["study"];
+    assert_eq!(study["set"], "cycles/monaco_urban");
+    assert_eq!(study["missions"], 2);
+    let (wall, rate) = (
+        study["wall_s"].as_f64().unwrap(),
+        study["missions_per_min"].as_f64().unwrap(),
+    );
+    assert!(
+        wall > 0.0 && (rate * wall / 60.0 - 2.0).abs() < 1e-9,
+        "{study}"
+    );
+    // The peak of a process that held a front's tables: well above 10 MiB.
+    let peak = number("peak_rss_mib");
+    assert!((10.0..65536.0).contains(&peak), "{peak} MiB");
+}
+
+#[test]
+fn dp_benchmark_names_a_missing_or_too_small_study_set() {
+    let tmp = tempfile::tempdir().unwrap();
+    let missing = tmp.path().join("nowhere");
+    h2hev()
+        .args(["bench", "--repeat", "1", "--study-set"])
+        .arg(&missing)
+        .assert()
+        .code(2)
+        .stderr(contains("nowhere").and(contains("--study-missions 0")));
+    h2hev()
+        .args([
+            "bench",
+            "--repeat",
+            "1",
+            "--study-set",
+            "cycles/andorra_pass",
+        ])
+        .assert()
+        .code(2)
+        .stderr(contains(
+            "holds 10 missions, fewer than --study-missions 20",
+        ));
+    let v =
+        success_json(h2hev().args(["bench", "--repeat", "1", "--study-missions", "0", "--json"]));
+    assert!(v["study"].is_null(), "{}", v["study"]);
 }

@@ -116,9 +116,11 @@ Examples:
 /// `h2hev bench --help`.
 pub const BENCH: &str = "\
 Examples:
-  # DP throughput and the wall time of a full mixed front, once:
-  h2hev bench --repeat 1
-  h2hev bench dpm-hev --json";
+  # DP throughput, the wall time of a full mixed front and the study throughput on 4 missions, once:
+  h2hev bench --repeat 1 --study-missions 4
+  h2hev bench dpm-hev --json
+  # The committed benchmark: medians of 3, study throughput on 20 missions of cycles/monaco_urban (a minute):
+  h2hev bench --json";
 
 /// `h2hev bench dpm-hev --help`.
 pub const BENCH_DPM_HEV: &str = "\

@@ -4,14 +4,19 @@ use super::print_json;
 use crate::cli::{BenchArgs, BenchProblem};
 use anyhow::{Context, Result};
 use h2hev::bench::dpm_hev::run_dpm_hev;
+use h2hev::bench::memory::peak_rss_mib;
 use h2hev::cycle::standard::standard_cycles;
 use h2hev::evaluate::{candidates, evaluate_arch, Settings};
 use h2hev::mission::Mission;
 use h2hev::ocp::solve_weights;
 use h2hev::pareto::{first_ladder, reference_weight};
 use h2hev::simulate::simulate_base;
+use h2hev::study::inputs::collect_inputs;
+use h2hev::study::run::evaluate_input;
 use h2hev::vehicle::{Arch, VehicleParams};
+use rayon::prelude::*;
 use serde::Serialize;
+use std::path::Path;
 use std::process::ExitCode;
 use std::time::Instant;
 
@@ -37,6 +42,66 @@ struct BenchResult {
     front_points: usize,
     front_wall_s: f64,
     front_wall_s_all: Vec<f64>,
+    /// The study-throughput set (null when not run).
+    study: Option<StudyThroughput>,
+    /// Peak resident memory of the whole run, MiB (null where unknown).
+    peak_rss_mib: Option<f64>,
+}
+
+/// Missions per minute of the study path: read the cycle, base vehicle,
+/// mixed front and KPI rows, missions in parallel on all threads, once.
+#[derive(Serialize)]
+struct StudyThroughput {
+    set: String,
+    missions: usize,
+    wall_s: f64,
+    missions_per_min: f64,
+}
+
+/// [`StudyThroughput`] of the first `n` missions (by id) of `dir`.
+fn study_throughput(
+    dir: &Path,
+    n: usize,
+    params: &VehicleParams,
+    settings: &Settings,
+) -> Result<StudyThroughput> {
+    let mut missions = collect_inputs(&[dir.to_path_buf()])
+        .with_context(|| {
+            format!(
+                "the study-throughput set {} (give another with --study-set DIR, or --study-missions 0)",
+                dir.display()
+            )
+        })?
+        .missions;
+    missions.sort_by(|a, b| a.id.cmp(&b.id));
+    anyhow::ensure!(
+        missions.len() >= n,
+        "the study-throughput set {} holds {} missions, fewer than --study-missions {n}",
+        dir.display(),
+        missions.len()
+    );
+    missions.truncate(n);
+    let t = Instant::now();
+    let failed: Vec<String> = missions
+        .par_iter()
+        .filter_map(|m| {
+            evaluate_input(m, params, &[Arch::Mixed], settings, &Default::default())
+                .err()
+                .map(|e| format!("{}: {e}", m.id))
+        })
+        .collect();
+    let wall_s = t.elapsed().as_secs_f64();
+    anyhow::ensure!(
+        failed.is_empty(),
+        "missions of the study-throughput set failed: {}",
+        failed.join("; ")
+    );
+    Ok(StudyThroughput {
+        set: dir.display().to_string(),
+        missions: n,
+        wall_s,
+        missions_per_min: n as f64 * 60.0 / wall_s,
+    })
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -102,6 +167,10 @@ pub fn run(a: BenchArgs) -> Result<ExitCode> {
         front_s.push(r.wall_s);
         points = r.front.points.len();
     }
+    let study = match a.study_missions {
+        0 => None,
+        n => Some(study_throughput(&a.study_set, n, &params, &settings)?),
+    };
     let r = BenchResult {
         cycle: mission.name.clone(),
         arch: Arch::Mixed,
@@ -119,6 +188,8 @@ pub fn run(a: BenchArgs) -> Result<ExitCode> {
         front_points: points,
         front_wall_s: median(front_s.clone()),
         front_wall_s_all: front_s,
+        study,
+        peak_rss_mib: peak_rss_mib(),
     };
     if a.json {
         print_json(&r)?;
@@ -139,6 +210,15 @@ pub fn run(a: BenchArgs) -> Result<ExitCode> {
             "full mixed front with KPIs: {:.3} s median on {} threads ({} points)",
             r.front_wall_s, r.threads, r.front_points
         );
+        if let Some(s) = &r.study {
+            println!(
+                "study: {:.1} missions/min ({} missions of {}, mixed, {:.1} s on {} threads)",
+                s.missions_per_min, s.missions, s.set, s.wall_s, r.threads
+            );
+        }
+        if let Some(m) = r.peak_rss_mib {
+            println!("peak resident memory: {m:.0} MiB");
+        }
     }
     Ok(ExitCode::SUCCESS)
 }
