@@ -135,10 +135,31 @@ impl SweepInput<'_> {
     }
 }
 
+/// One weighted solve, as the S▲ and S⁻⁻ searches call it.
+type Solve<'a> = dyn Fn(f64) -> Result<OperatingPoint, OcpError> + Sync + 'a;
+
 /// Computes the front: λ_N = 0, a ×4 ladder ([`first_ladder`]) from λ_ref = H2★/NOx★ until
 /// NOx stops falling, log-spaced fill points up to `min_points`, then S▲
-/// and the points near NOx₀ for S⁻⁻ ([`refine_at_nox`]).
+/// and the points near NOx₀ for S⁻⁻ ([`refine_at_nox`]). The two searches are
+/// sequential (S⁻⁻ sees the points S▲ added); [`solve_ahead`] runs them side
+/// by side first, and the sequential pass takes a point solved ahead wherever
+/// it asks for exactly that weight, so the front is the same bits.
 pub fn compute_front(input: &SweepInput, s: &SweepSettings) -> Result<Front, OcpError> {
+    let mut front = sweep(input, s)?;
+    let target = s.s_tri_nox_share * input.nox_0_g;
+    let ahead = solve_ahead(input, s, &front, target);
+    let solve = |w: f64| match ahead.iter().find(|p| p.weight.to_bits() == w.to_bits()) {
+        Some(p) => Ok(p.clone()),
+        None => input.solve(w),
+    };
+    searches(&solve, s, &mut front, input.nox_0_g, target, Search::Both)?;
+    Ok(front)
+}
+
+/// The sweep of a front before its S▲ and S⁻⁻ searches: λ_N = 0, the
+/// ladder until NOx stops falling and the fill points; S■ and whether S▲
+/// is reachable.
+fn sweep(input: &SweepInput, s: &SweepSettings) -> Result<Front, OcpError> {
     let star = input.solve(0.0)?;
     let lambda_ref = reference_weight(star.h2_g, star.nox_g);
     let mut points = vec![star];
@@ -163,7 +184,7 @@ pub fn compute_front(input: &SweepInput, s: &SweepSettings) -> Result<Front, Ocp
     let target = s.s_tri_nox_share * input.nox_0_g;
     let square = argmin_nox(&points);
     let reachable = points[square].nox_g <= target;
-    let mut front = Front {
+    Ok(Front {
         star: 0,
         square,
         triangle: None,
@@ -171,18 +192,67 @@ pub fn compute_front(input: &SweepInput, s: &SweepSettings) -> Result<Front, Ocp
         triangle_nox_g: points[square].nox_g,
         triangle_reachable: reachable,
         points,
-    };
-    if reachable {
-        find_triangle(input, s, &mut front, target)?;
+    })
+}
+
+/// Which of the searches after the sweep to run.
+#[derive(Clone, Copy, PartialEq)]
+enum Search {
+    Triangle,
+    EqualNox,
+    Both,
+}
+
+/// S▲ (when reachable; [`find_triangle`]) and then the points near NOx₀
+/// ([`refine_at_nox`]), as `which` says.
+fn searches(
+    solve: &Solve,
+    s: &SweepSettings,
+    front: &mut Front,
+    nox_0_g: f64,
+    target: f64,
+    which: Search,
+) -> Result<(), OcpError> {
+    if which != Search::EqualNox && front.triangle_reachable {
+        find_triangle(solve, s, front, target)?;
     }
-    refine_at_nox(
-        input,
-        &mut front,
-        input.nox_0_g,
-        s.equal_nox_tolerance,
-        s.equal_nox_max_refinements,
-    )?;
-    Ok(front)
+    if which != Search::Triangle {
+        let (tol, max) = (s.equal_nox_tolerance, s.equal_nox_max_refinements);
+        refine_with(solve, front, nox_0_g, tol, max)?;
+    }
+    Ok(())
+}
+
+/// The S▲ and S⁻⁻ searches run side by side (`rayon::join`: on two threads
+/// when one is free, else one after the other), each on its own copy of the
+/// front; returns the points they solved. The sequential searches ask for
+/// the same weights unless a point of one search changes the other's
+/// bracket; then they solve what they miss. A search that fails here is
+/// left to fail in the sequential pass.
+fn solve_ahead(
+    input: &SweepInput,
+    s: &SweepSettings,
+    front: &Front,
+    target: f64,
+) -> Vec<OperatingPoint> {
+    let solve = |w: f64| input.solve(w);
+    let run = |which| {
+        let mut copy = front.clone();
+        match searches(&solve, s, &mut copy, input.nox_0_g, target, which) {
+            Ok(()) => copy.points,
+            Err(_) => Vec::new(),
+        }
+    };
+    let (tri, eq) = rayon::join(|| run(Search::Triangle), || run(Search::EqualNox));
+    let new = |p: &OperatingPoint| {
+        !front
+            .points
+            .iter()
+            .any(|q| q.weight.to_bits() == p.weight.to_bits())
+    };
+    let mut out: Vec<OperatingPoint> = tri.into_iter().chain(eq).filter(|p| new(p)).collect();
+    out.dedup_by(|a, b| a.weight.to_bits() == b.weight.to_bits());
+    out
 }
 
 /// Adds points to a front near NOx = `target` by bisection on log λ_N
@@ -195,6 +265,17 @@ pub fn compute_front(input: &SweepInput, s: &SweepSettings) -> Result<Front, Ocp
 /// leave such a gap around NOx₀. Returns the number of points added.
 pub fn refine_at_nox(
     input: &SweepInput,
+    front: &mut Front,
+    target: f64,
+    tol: f64,
+    max_iter: usize,
+) -> Result<usize, OcpError> {
+    refine_with(&|w| input.solve(w), front, target, tol, max_iter)
+}
+
+/// [`refine_at_nox`] with the weighted solve `solve`.
+fn refine_with(
+    solve: &Solve,
     front: &mut Front,
     target: f64,
     tol: f64,
@@ -219,7 +300,7 @@ pub fn refine_at_nox(
         } else {
             b / LADDER_STEP
         };
-        front.insert(input.solve(w)?);
+        front.insert(solve(w)?);
         added += 1;
     }
     Ok(added)
@@ -252,7 +333,7 @@ fn nox_flat(points: &[OperatingPoint], tol: f64) -> bool {
 /// Regula falsi on log λ_N for NOx(λ_N) = target; falls back to linear
 /// interpolation of H2 over NOx between the bracketing points.
 fn find_triangle(
-    input: &SweepInput,
+    solve: &Solve,
     s: &SweepSettings,
     front: &mut Front,
     target: f64,
@@ -281,7 +362,7 @@ fn find_triangle(
         }
         let f = ((pa.nox_g - target) / (pa.nox_g - pb.nox_g)).clamp(0.05, 0.95);
         let w = (la + f * (lb - la)).exp();
-        front.insert(input.solve(w)?);
+        front.insert(solve(w)?);
     }
     let (h2, nox) = interpolate_at_nox(&front.points, target);
     front.triangle_h2_g = h2;
@@ -511,5 +592,88 @@ mod tests {
             .unwrap();
         let text = String::from_utf8(w.into_inner().unwrap()).unwrap();
         assert_eq!(text.lines().next(), Some(FRONT_HEADER.join(",").as_str()));
+    }
+
+    /// The front of compute_front (searches with points solved ahead, side
+    /// by side) is the front of the plain sequential searches, bit for bit,
+    /// on every hybrid of the WLTC (coarse grid) and on a cycle where S▲ is
+    /// out of reach (the highway cycle).
+    #[test]
+    fn solving_ahead_gives_the_bits_of_the_sequential_searches() {
+        use crate::cycle::standard::{standard_cycles, wltc_class3b};
+        use crate::cycle::GradeOptions;
+        use crate::mission::Mission;
+        use crate::simulate::simulate_base;
+        use crate::vehicle::candidates::CandidateGrid;
+        use crate::vehicle::{Arch, VehicleParams};
+        let params = VehicleParams::default();
+        let grid = CandidateGrid {
+            engine_torque_steps: 8,
+            engine_speed_steps: 5,
+            split_steps: 3,
+            ..CandidateGrid::default()
+        };
+        let dp = DpSettings {
+            soc_step: 0.005,
+            ..DpSettings::default()
+        };
+        let s = SweepSettings {
+            min_points: 5,
+            ..SweepSettings::default()
+        };
+        let highway = standard_cycles()
+            .unwrap()
+            .into_iter()
+            .find(|c| c.name == "highway")
+            .unwrap();
+        let mut reachable = [false, false];
+        for cycle in [wltc_class3b().unwrap(), highway] {
+            let mission = Mission::from_cycle(&cycle, &GradeOptions::default()).unwrap();
+            let base = simulate_base(&params, &mission).unwrap();
+            for arch in Arch::HYBRIDS {
+                let set = CandidateSet::build(&params, arch, &mission, &grid);
+                let input = SweepInput {
+                    set: &set,
+                    battery: &params.battery,
+                    dt: mission.dt_s,
+                    dp: &dp,
+                    nox_0_g: base.nox_g,
+                };
+                let ahead = compute_front(&input, &s).unwrap();
+                let mut plain = sweep(&input, &s).unwrap();
+                let target = s.s_tri_nox_share * base.nox_g;
+                searches(
+                    &|w| input.solve(w),
+                    &s,
+                    &mut plain,
+                    base.nox_g,
+                    target,
+                    Search::Both,
+                )
+                .unwrap();
+                let bits = |f: &Front| {
+                    let pts: Vec<[u64; 4]> = f
+                        .points
+                        .iter()
+                        .map(|p| [p.weight, p.h2_g, p.nox_g, p.final_soc].map(f64::to_bits))
+                        .collect();
+                    (
+                        pts,
+                        f.square,
+                        f.triangle,
+                        f.triangle_h2_g.to_bits(),
+                        f.triangle_nox_g.to_bits(),
+                    )
+                };
+                assert_eq!(bits(&ahead), bits(&plain), "{} {arch}", cycle.name);
+                assert!(plain.points.len() > 5, "the searches added points");
+                reachable[usize::from(plain.triangle_reachable)] = true;
+            }
+        }
+        assert_eq!(
+            reachable,
+            [true, true],
+            "S▲ both reachable and out of reach"
+        );
     }
 }
