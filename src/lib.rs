@@ -8,6 +8,8 @@
 pub mod analyse;
 pub mod bench;
 pub mod calibrate;
+#[cfg(test)]
+mod coarse_grid;
 pub mod components;
 pub mod csv_text;
 pub mod cycle;

@@ -600,27 +600,18 @@ mod tests {
     /// out of reach (the highway cycle).
     #[test]
     fn solving_ahead_gives_the_bits_of_the_sequential_searches() {
+        use crate::coarse_grid;
         use crate::cycle::standard::{standard_cycles, wltc_class3b};
         use crate::cycle::GradeOptions;
         use crate::mission::Mission;
         use crate::simulate::simulate_base;
-        use crate::vehicle::candidates::CandidateGrid;
         use crate::vehicle::{Arch, VehicleParams};
         let params = VehicleParams::default();
-        let grid = CandidateGrid {
-            engine_torque_steps: 8,
-            engine_speed_steps: 5,
-            split_steps: 3,
-            ..CandidateGrid::default()
-        };
-        let dp = DpSettings {
-            soc_step: 0.005,
-            ..DpSettings::default()
-        };
-        let s = SweepSettings {
-            min_points: 5,
-            ..SweepSettings::default()
-        };
+        let (grid, dp, s) = (
+            coarse_grid::candidates(),
+            coarse_grid::dp(),
+            coarse_grid::sweep(),
+        );
         let highway = standard_cycles()
             .unwrap()
             .into_iter()

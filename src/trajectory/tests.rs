@@ -4,11 +4,11 @@
 use super::rows::ALONE_SHARE;
 use super::verify::{self, Violation};
 use super::*;
+use crate::coarse_grid;
 use crate::cycle::standard::wltc_class3b;
 use crate::cycle::GradeOptions;
-use crate::pareto::{compute_front, SweepInput, SweepSettings};
+use crate::pareto::{compute_front, SweepInput};
 use crate::simulate::simulate_base;
-use crate::vehicle::candidates::CandidateGrid;
 
 struct Case {
     params: VehicleParams,
@@ -24,20 +24,11 @@ struct Case {
 /// hold on any grid.
 fn wltc(arch: Arch) -> Case {
     let params = VehicleParams::default();
-    let grid = CandidateGrid {
-        engine_torque_steps: 8,
-        engine_speed_steps: 5,
-        split_steps: 3,
-        ..CandidateGrid::default()
-    };
-    let dp = DpSettings {
-        soc_step: 0.005,
-        ..DpSettings::default()
-    };
-    let sweep = SweepSettings {
-        min_points: 5,
-        ..SweepSettings::default()
-    };
+    let (grid, dp, sweep) = (
+        coarse_grid::candidates(),
+        coarse_grid::dp(),
+        coarse_grid::sweep(),
+    );
     let cycle = wltc_class3b().unwrap();
     let mission = Mission::from_cycle(&cycle, &GradeOptions::default()).unwrap();
     let base = simulate_base(&params, &mission).unwrap();
