@@ -58,12 +58,16 @@ def test_vehicle_and_convention_errors_name_the_file_and_the_key(tmp_path):
 
 def test_long_computations_release_the_gil():
     """While `front` runs in a thread, this thread keeps running: its
-    longest pause is far shorter than the computation."""
+    longest pause is far shorter than the computation. The worker repeats
+    the front (about 1 s each here) until 1.5 s have passed, so the
+    computation is long enough to tell on a machine of any speed."""
     cycle = h2hev.read_cycle(CYCLES / "real_driving.csv")
     done = threading.Event()
 
     def work():
-        h2hev.front(cycle, soc_step=0.005, torque_steps=16, speed_steps=8, split_steps=4)
+        start = time.perf_counter()
+        while time.perf_counter() - start < 1.5:
+            h2hev.front(cycle, soc_step=0.005, torque_steps=16, speed_steps=8, split_steps=4)
         done.set()
 
     worker = threading.Thread(target=work)
@@ -76,5 +80,4 @@ def test_long_computations_release_the_gil():
         time.sleep(0.001)
     worker.join()
     wall = time.perf_counter() - t0
-    assert wall > 1.0, f"the computation took {wall:.2f} s: too short to tell"
     assert longest < 0.25 * wall, f"this thread stopped for {longest:.2f} s of {wall:.2f} s"
