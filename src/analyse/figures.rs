@@ -10,10 +10,8 @@
 //!   and its quartile band ([`super::fronts`]).
 
 use super::fronts::MedianFront;
-use crate::report::axes::{
-    fmt_tick, front_axes, house_chart, house_mesh, lin_range, log_range, titled,
-};
-use crate::report::figure::{split_legend, Figure, PrintSize, COLUMN_IN};
+use crate::report::axes::{fmt_tick, front_axes, house_chart, house_mesh, lin_range, log_range};
+use crate::report::figure::{titled_over_legend, Figure, PrintSize, COLUMN_IN};
 use crate::report::plots::DrawResult;
 use crate::report::style::{text, Legend, Line, Marker, Shape, Swatch, TEXT_PT};
 use plotters::coord::Shift;
@@ -95,8 +93,7 @@ impl Figure for KpiBoxes {
         DB::ErrorType: 'static,
     {
         let legend = Self::legend();
-        let (top, key) = split_legend(root, &legend);
-        let area = titled(&top, &self.title)?;
+        let (area, key) = titled_over_legend(root, &legend, &self.title)?;
         let k = self.groups.len();
         let values = self.groups.iter().flat_map(|g| g.values.iter().copied());
         let (y0, y1) = lin_range(values, &[], 0.06);
@@ -242,8 +239,7 @@ impl Figure for KpiVsFeature {
         DB::ErrorType: 'static,
     {
         let legend = self.legend();
-        let (top, key) = split_legend(root, &legend);
-        let area = titled(&top, &self.title)?;
+        let (area, key) = titled_over_legend(root, &legend, &self.title)?;
         let pts = || self.groups.iter().flat_map(|g| g.points.iter());
         let (x0, x1) = lin_range(pts().map(|p| p.0), &[], 0.04);
         let (y0, y1) = lin_range(pts().map(|p| p.1), &[], 0.08);
@@ -346,8 +342,7 @@ impl Figure for FrontCloud {
         DB::ErrorType: 'static,
     {
         let legend = self.legend();
-        let (top, key) = split_legend(root, &legend);
-        let area = titled(&top, &self.title)?;
+        let (area, key) = titled_over_legend(root, &legend, &self.title)?;
         let all = || {
             self.cities
                 .iter()

@@ -5,8 +5,8 @@
 //! ṁ_NOx = 2 mg/s contour (the paper's bound of the ultra-lean region) and
 //! the operating points of calibrations.
 
-use super::axes::{fmt_tick, house_chart, house_mesh, log_ticks, titled, HouseChart};
-use super::figure::{split_legend, Figure, PrintSize, COLUMN_IN};
+use super::axes::{fmt_tick, house_chart, house_mesh, log_ticks, HouseChart};
+use super::figure::{titled_over_legend, Figure, PrintSize, COLUMN_IN};
 use super::plots::DrawResult;
 use super::style::{px, text, Legend, Line, Marker, Shape, Swatch, LABEL_PT, TEXT_PT};
 use crate::components::Engine;
@@ -428,8 +428,7 @@ impl Figure for EngineMap<'_> {
         DB::ErrorType: 'static,
     {
         let legend = self.legend();
-        let (top, key) = split_legend(root, &legend);
-        let area = titled(&top, &self.title)?;
+        let (area, key) = titled_over_legend(root, &legend, &self.title)?;
         let grid = MapGrid::new(self.engine, MapKind::Nox, FULL);
         let (w, _) = area.dim_in_pixel();
         let (main, bar) = area.split_horizontally(w as i32 - px(BAR_PT));

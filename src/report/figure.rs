@@ -3,6 +3,7 @@
 //! the SVG with the same pixel grid as its view box and its width and height
 //! in inches, so both print at the same size with the same text sizes.
 
+use super::axes::titled;
 use super::fonts;
 use super::plots::{finish, DrawResult, PlotError};
 use super::style::{Legend, DPI};
@@ -66,6 +67,20 @@ pub fn split_legend<DB: DrawingBackend>(
     let (w, h) = root.dim_in_pixel();
     let lh = legend.height_px(w).min(h);
     root.split_vertically(h - lh)
+}
+
+/// The areas of a figure with a title and a legend below: the area under
+/// the title (wrapped to the width, [`titled`]) and the legend's area.
+pub fn titled_over_legend<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    legend: &Legend,
+    title: &str,
+) -> DrawResult<(DrawingArea<DB, Shift>, DrawingArea<DB, Shift>)>
+where
+    DB::ErrorType: 'static,
+{
+    let (top, key) = split_legend(root, legend);
+    Ok((titled(&top, title)?, key))
 }
 
 /// Writes `figure` to `<stem>.svg` and `<stem>.png` (any extension of

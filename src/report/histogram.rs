@@ -2,8 +2,8 @@
 //! by side), with each group's median (solid) and mean (dashed) as vertical
 //! lines; the values stand in the legend.
 
-use super::axes::{fmt_tick, house_chart, house_mesh, lin_range, titled};
-use super::figure::{split_legend, Figure, PrintSize, COLUMN_IN};
+use super::axes::{fmt_tick, house_chart, house_mesh, lin_range};
+use super::figure::{titled_over_legend, Figure, PrintSize, COLUMN_IN};
 use super::plots::{arch_color, DrawResult, PlotError};
 use super::style::{Legend, Line, Swatch, TEXT_PT};
 use super::tables::stats::summarize;
@@ -109,8 +109,7 @@ impl Figure for Histogram {
         DB::ErrorType: 'static,
     {
         let legend = self.legend();
-        let (top, key) = split_legend(root, &legend);
-        let area = titled(&top, &self.title)?;
+        let (area, key) = titled_over_legend(root, &legend, &self.title)?;
         let (lo, w) = self.bins();
         let hi = lo + w * self.bins as f64;
         let counts = self.counts();

@@ -7,8 +7,8 @@
 //! clipped at the top edge and a marker above it is drawn on the edge with
 //! its value.
 
-use super::axes::{front_axes, log_range, titled};
-use super::figure::{split_legend, Figure, PrintSize, COLUMN_IN};
+use super::axes::{front_axes, log_range};
+use super::figure::{titled_over_legend, Figure, PrintSize, COLUMN_IN};
 use super::plots::{arch_color, arch_line, DrawResult, FrontSeries, PlotError};
 use super::style::{dodge, px, text, Legend, Line, Marker, Shape, Swatch, TEXT_PT};
 use plotters::coord::Shift;
@@ -225,8 +225,7 @@ impl Figure for Tradeoff {
         DB::ErrorType: 'static,
     {
         let legend = self.legend();
-        let (top_area, key) = split_legend(root, &legend);
-        let area = titled(&top_area, &self.title)?;
+        let (area, key) = titled_over_legend(root, &legend, &self.title)?;
         let x = log_range(self.points().map(|p| p.0), &[0.1, 1.0], 1.3);
         let (y0, y1) = y_window(&self.series, self.points());
         let chart = front_axes(&area, x, (y0, y1))?;

@@ -2,7 +2,7 @@
 
 use super::strategy_color;
 use crate::report::axes::{fmt_tick, house_chart, house_mesh, titled, titled_in};
-use crate::report::figure::{split_legend, Figure, PrintSize, COLUMN_IN, PAGE_IN};
+use crate::report::figure::{titled_over_legend, Figure, PrintSize, COLUMN_IN, PAGE_IN};
 use crate::report::plots::DrawResult;
 use crate::report::style::{text, Legend, Line, Marker, Shape, Swatch, TEXT_PT};
 use crate::trajectory::TrajectoryRow;
@@ -80,8 +80,7 @@ impl Figure for TorqueSplit<'_> {
         DB::ErrorType: 'static,
     {
         let legend = Self::legend();
-        let (top, key) = split_legend(root, &legend);
-        let body = titled(&top, &self.title)?;
+        let (body, key) = titled_over_legend(root, &legend, &self.title)?;
         let (x0, x1, y0, y1) = self.ranges();
         let diagonal = (x0.max(y0), x1.min(y1));
         for (area, (label, rows)) in body.split_evenly(self.grid()).iter().zip(&self.panels) {
@@ -276,8 +275,7 @@ impl Figure for EvEnergy {
         DB::ErrorType: 'static,
     {
         let legend = self.legend();
-        let (top, key) = split_legend(root, &legend);
-        let area = titled(&top, &self.title)?;
+        let (area, key) = titled_over_legend(root, &legend, &self.title)?;
         let n = self.groups.len().max(1);
         let bars = || self.groups.iter().flat_map(|g| g.1.iter());
         let top_mj = bars().map(|b| b.energy_j).fold(0.0, f64::max) * 1e-6;

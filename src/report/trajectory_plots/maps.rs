@@ -2,9 +2,9 @@
 //! and the NOx map (right).
 
 use crate::components::Engine;
-use crate::report::axes::{titled, HouseChart};
+use crate::report::axes::HouseChart;
 use crate::report::engine_map::{curve_entries, map_chart, MapGrid, MapKind, MapStyle, BAR_PT};
-use crate::report::figure::{split_legend, Figure, PrintSize, PAGE_IN};
+use crate::report::figure::{titled_over_legend, Figure, PrintSize, PAGE_IN};
 use crate::report::plots::DrawResult;
 use crate::report::style::{px, Legend, Marker, Shape, Swatch};
 use crate::trajectory::{EngineUse, TrajectoryRow};
@@ -70,8 +70,7 @@ impl Figure for EnginePoints<'_, '_> {
     {
         let bins = binned(self.rows, &MapGrid::new(self.engine, MapKind::Nox, FADED));
         let legend = self.legend(&bins);
-        let (top, key) = split_legend(root, &legend);
-        let body = titled(&top, &self.title)?;
+        let (body, key) = titled_over_legend(root, &legend, &self.title)?;
         for (area, kind) in body
             .split_evenly((1, 2))
             .iter()
