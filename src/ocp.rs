@@ -24,7 +24,10 @@ use crate::dp::{
 use crate::vehicle::candidates::CandidateSet;
 use serde::{Deserialize, Serialize};
 
+mod battery_step;
 mod error;
+
+use battery_step::BatteryStep;
 
 pub use error::{Infeasible, OcpError};
 
@@ -43,71 +46,6 @@ impl Default for DpSettings {
         Self {
             soc_step: 0.002,
             final_soc_window: 5e-4,
-        }
-    }
-}
-
-/// Battery constants of the transition, precomputed for the hot loop.
-#[derive(Clone, Copy, Debug)]
-struct BatteryStep {
-    alpha: f64,
-    beta: f64,
-    four_r: f64,
-    inv_two_r: f64,
-    dt_over_q: f64,
-    i_min: f64,
-    i_max: f64,
-}
-
-impl BatteryStep {
-    fn new(b: &Battery, dt: f64) -> Self {
-        Self {
-            alpha: b.voc_slope_v,
-            beta: b.voc_offset_v,
-            four_r: 4.0 * b.resistance_ohm,
-            inv_two_r: 0.5 / b.resistance_ohm,
-            dt_over_q: dt / b.capacity_c(),
-            i_min: b.current_min_a,
-            i_max: b.current_max_a,
-        }
-    }
-
-    /// SoC' = SoC − (V_oc − √(V_oc² − 4R·P))/(2R)·Δt/Q (same as [`Battery::next_soc`]
-    /// for powers already within the power limits); None where infeasible.
-    #[inline(always)]
-    fn next(&self, p: f64, soc: f64) -> Option<f64> {
-        let n = self.next_or_nan(p, soc);
-        (!n.is_nan()).then_some(n)
-    }
-
-    /// [`BatteryStep::next`] without a branch, NaN where infeasible (the
-    /// form the loops below vectorise).
-    #[inline(always)]
-    fn next_or_nan(&self, p: f64, soc: f64) -> f64 {
-        let v = self.alpha * soc + self.beta;
-        let disc = v * v - self.four_r * p;
-        let i = (v - disc.max(0.0).sqrt()) * self.inv_two_r;
-        let ok = disc >= 0.0 && i >= self.i_min && i <= self.i_max;
-        if ok {
-            soc - i * self.dt_over_q
-        } else {
-            f64::NAN
-        }
-    }
-
-    /// [`BatteryStep::next_or_nan`] of every power at one SoC.
-    #[inline(always)]
-    fn next_from(&self, soc: f64, powers: &[f64], next: &mut [f64]) {
-        for (&p, n) in powers.iter().zip(next.iter_mut()) {
-            *n = self.next_or_nan(p, soc);
-        }
-    }
-
-    /// [`BatteryStep::next_or_nan`] of one power at a batch of SoCs.
-    #[inline(always)]
-    fn next_batch(&self, p: f64, states: &[f64], next: &mut [f64]) {
-        for (&x, n) in states.iter().zip(next.iter_mut()) {
-            *n = self.next_or_nan(p, x);
         }
     }
 }
