@@ -1,14 +1,19 @@
 //! The H2–NOx Pareto front of one architecture on one mission: a sweep of
 //! the NOx weight λ_N whose range is found automatically, and the special
 //! calibrations S★ (λ_N = 0), S■ (least NOx), S▲ (NOx = 0.1·NOx₀, by root
-//! finding on λ_N) and S⁻⁻ (NOx = NOx₀, read off the front after bisection
-//! on λ_N has put a point near NOx₀) of MODEL.md §8.
+//! finding on λ_N) and S⁻⁻ (NOx = NOx₀, read off the front after a search on
+//! λ_N has put a point near NOx₀) of MODEL.md §8; both searches step as
+//! [`bracket`] says.
 
 use crate::components::Battery;
 use crate::ocp::{solve_weight, solve_weights, DpSettings, OcpError, OperatingPoint};
 use crate::vehicle::candidates::CandidateSet;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+
+mod bracket;
+
+use bracket::Bracketing;
 
 /// The first rung of the λ_N ladder is λ_ref / this (λ_ref = H2★/NOx★, g H2 per g NOx).
 pub const LADDER_START_DIVISOR: f64 = 64.0;
@@ -139,8 +144,9 @@ impl SweepInput<'_> {
 type Solve<'a> = dyn Fn(f64) -> Result<OperatingPoint, OcpError> + Sync + 'a;
 
 /// Computes the front: λ_N = 0, a ×4 ladder ([`first_ladder`]) from λ_ref = H2★/NOx★ until
-/// NOx stops falling, log-spaced fill points up to `min_points`, then S▲
-/// and the points near NOx₀ for S⁻⁻ ([`refine_at_nox`]). The two searches are
+/// NOx stops falling, log-spaced fill points up to `min_points` together with
+/// the first step of each search, then S▲ and the points near NOx₀ for S⁻⁻
+/// ([`refine_at_nox`]). The two searches are
 /// sequential (S⁻⁻ sees the points S▲ added); [`solve_ahead`] runs them side
 /// by side first, and the sequential pass takes a point solved ahead wherever
 /// it asks for exactly that weight, so the front is the same bits.
@@ -157,8 +163,9 @@ pub fn compute_front(input: &SweepInput, s: &SweepSettings) -> Result<Front, Ocp
 }
 
 /// The sweep of a front before its S▲ and S⁻⁻ searches: λ_N = 0, the
-/// ladder until NOx stops falling and the fill points; S■ and whether S▲
-/// is reachable.
+/// ladder until NOx stops falling, and the fill points with the searches'
+/// first steps ([`first_search_steps`]) in one parallel solve; S■ and
+/// whether S▲ is reachable.
 fn sweep(input: &SweepInput, s: &SweepSettings) -> Result<Front, OcpError> {
     let star = input.solve(0.0)?;
     let lambda_ref = reference_weight(star.h2_g, star.nox_g);
@@ -174,14 +181,18 @@ fn sweep(input: &SweepInput, s: &SweepSettings) -> Result<Front, OcpError> {
     hi = points.last().map(|p| p.weight).unwrap_or(hi);
     lo = lo.min(hi);
     let missing = s.min_points.saturating_sub(points.len());
-    if missing > 0 {
-        let fill: Vec<f64> = (1..=missing)
-            .map(|i| lo * (hi / lo).powf((i as f64 - 0.5) / missing as f64))
-            .collect();
-        points.extend(input.solve_all(&fill)?);
-    }
+    let mut fill: Vec<f64> = (1..=missing)
+        .map(|i| lo * (hi / lo).powf((i as f64 - 0.5) / missing as f64))
+        .collect();
     sort_by_weight(&mut points);
     let target = s.s_tri_nox_share * input.nox_0_g;
+    fill.extend(first_search_steps(&points, s, input.nox_0_g, target));
+    fill.sort_by(f64::total_cmp);
+    fill.dedup();
+    if !fill.is_empty() {
+        points.extend(input.solve_all(&fill)?);
+        sort_by_weight(&mut points);
+    }
     let square = argmin_nox(&points);
     let reachable = points[square].nox_g <= target;
     Ok(Front {
@@ -193,6 +204,24 @@ fn sweep(input: &SweepInput, s: &SweepSettings) -> Result<Front, OcpError> {
         triangle_reachable: reachable,
         points,
     })
+}
+
+/// The first step of the S▲ and S⁻⁻ searches on the ladder's points, solved
+/// with the fill points (one family, in parallel) instead of one after the
+/// other in the searches.
+fn first_search_steps(
+    points: &[OperatingPoint],
+    s: &SweepSettings,
+    nox_0_g: f64,
+    target: f64,
+) -> Vec<f64> {
+    [(target, s.target_tolerance), (nox_0_g, s.equal_nox_tolerance)]
+        .into_iter()
+        .filter_map(|(t, tol)| {
+            let (a, b) = unresolved_bracket(points, t, tol)?;
+            Some(Bracketing::new().next(&points[a], &points[b], t))
+        })
+        .collect()
 }
 
 /// Which of the searches after the sweep to run.
@@ -255,11 +284,11 @@ fn solve_ahead(
     out
 }
 
-/// Adds points to a front near NOx = `target` by bisection on log λ_N
-/// between the two neighbouring weights whose NOx brackets the target, until
-/// a point lies within `tol`·target, the weights are within 0.1 % of each
-/// other (NOx jumps there: the front has a gap that no weight reaches), or
-/// `max_iter` weights were solved. S⁻⁻ is read off the front by linear
+/// Adds points to a front near NOx = `target` by a safeguarded secant on
+/// ln NOx over ln λ_N ([`bracket`]) between the two neighbouring weights
+/// whose NOx brackets the target, until a point lies within `tol`·target,
+/// the weights are within 0.1 % of each other (NOx jumps there: the front
+/// has a gap that no weight reaches), or `max_iter` weights were solved. S⁻⁻ is read off the front by linear
 /// interpolation, which overestimates H2 across a wide gap of a convex
 /// front; the default sweep spaces weights by λ_N, not by NOx, and can
 /// leave such a gap around NOx₀. Returns the number of points added.
@@ -282,28 +311,29 @@ fn refine_with(
     max_iter: usize,
 ) -> Result<usize, OcpError> {
     let mut added = 0;
+    let mut search = Bracketing::new();
     while added < max_iter {
-        let pts = &front.points;
-        if pts.iter().any(|p| (p.nox_g - target).abs() <= tol * target) {
-            break;
-        }
-        let Some(i) = (1..pts.len()).find(|&i| pts[i - 1].nox_g > target && pts[i].nox_g <= target)
-        else {
+        let Some((a, b)) = unresolved_bracket(&front.points, target, tol) else {
             break;
         };
-        let (a, b) = (pts[i - 1].weight, pts[i].weight);
-        if a > 0.0 && b / a < WEIGHT_RATIO_RESOLVED {
-            break;
-        }
-        let w = if a > 0.0 {
-            (a * b).sqrt()
-        } else {
-            b / LADDER_STEP
-        };
+        let w = search.next(&front.points[a], &front.points[b], target);
         front.insert(solve(w)?);
         added += 1;
     }
     Ok(added)
+}
+
+/// The neighbouring points (a, b) whose NOx brackets `target`
+/// (NOx_a > target ≥ NOx_b), unless a point lies within `tol`·target of it
+/// or the two weights are within [`WEIGHT_RATIO_RESOLVED`] of each other
+/// (NOx jumps there: the front has a gap that no weight reaches).
+fn unresolved_bracket(pts: &[OperatingPoint], target: f64, tol: f64) -> Option<(usize, usize)> {
+    if pts.iter().any(|p| (p.nox_g - target).abs() <= tol * target) {
+        return None;
+    }
+    let b = (1..pts.len()).find(|&i| pts[i - 1].nox_g > target && pts[i].nox_g <= target)?;
+    let (wa, wb) = (pts[b - 1].weight, pts[b].weight);
+    (wa <= 0.0 || wb / wa >= WEIGHT_RATIO_RESOLVED).then_some((b - 1, b))
 }
 
 fn sort_by_weight(points: &mut [OperatingPoint]) {
@@ -330,14 +360,17 @@ fn nox_flat(points: &[OperatingPoint], tol: f64) -> bool {
     }
 }
 
-/// Regula falsi on log λ_N for NOx(λ_N) = target; falls back to linear
-/// interpolation of H2 over NOx between the bracketing points.
+/// S▲: the safeguarded secant of [`bracket`] for NOx(λ_N) = target, until a
+/// point lies within the target tolerance; else (a gap in the front, or
+/// the iterations spent) linear interpolation of H2 over NOx between the
+/// bracketing points.
 fn find_triangle(
     solve: &Solve,
     s: &SweepSettings,
     front: &mut Front,
     target: f64,
 ) -> Result<(), OcpError> {
+    let mut search = Bracketing::new();
     for _ in 0..s.max_root_iterations {
         let pts = &front.points;
         if let Some(i) = pts
@@ -349,19 +382,10 @@ fn find_triangle(
             front.triangle_nox_g = pts[i].nox_g;
             return Ok(());
         }
-        let Some(b) = pts.iter().position(|p| p.nox_g <= target) else {
+        let Some((a, b)) = unresolved_bracket(pts, target, s.target_tolerance) else {
             break;
         };
-        if b == 0 {
-            break;
-        }
-        let (pa, pb) = (&pts[b - 1], &pts[b]);
-        let (la, lb) = (pa.weight.max(1e-12).ln(), pb.weight.ln());
-        if lb - la < 1e-6 {
-            break;
-        }
-        let f = ((pa.nox_g - target) / (pa.nox_g - pb.nox_g)).clamp(0.05, 0.95);
-        let w = (la + f * (lb - la)).exp();
+        let w = search.next(&pts[a], &pts[b], target);
         front.insert(solve(w)?);
     }
     let (h2, nox) = interpolate_at_nox(&front.points, target);

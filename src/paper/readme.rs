@@ -221,7 +221,7 @@ fn wltc_section(o: &mut String, res: &PaperResults, t: &ReportTables) {
         "H2 at NOx = NOx₀ is read off each front by linear interpolation between the two \
          neighbouring computed points (`Kpis::h2_equal_nox_g`); the base vehicle's value is \
          H2₀. The sweep spaces the weights λ_N evenly in log λ_N, not in NOx, so before reading \
-         S⁻⁻ each front is refined by bisection on log λ_N until a point lies within \
+         S⁻⁻ each front is refined by a safeguarded secant on ln NOx over ln λ_N until a point lies within \
          {:.0} % of NOx₀ (at most {} extra weights; `h2hev::pareto::refine_at_nox`, as in \
          every `front` and `study`); the last column gives the two points used. CSV: \
          [equal_nox_wltc.csv](equal_nox_wltc.csv).\n",
