@@ -162,6 +162,8 @@ pub struct DpmHev {
     operating: Vec<Option<DrivetrainPoint>>,
     /// The motor power of `operating`, NaN where infeasible.
     motor_pwr_w: Vec<f64>,
+    /// The fuel of `operating` (the stage cost, the same at every SoC), +∞ where infeasible.
+    fuel_kg: Vec<f64>,
 }
 
 impl DpmHev {
@@ -194,6 +196,7 @@ impl DpmHev {
             controls,
             operating: Vec::new(),
             motor_pwr_w: Vec::new(),
+            fuel_kg: Vec::new(),
         };
         let operating = (0..problem.samples.len())
             .flat_map(|n| {
@@ -206,6 +209,11 @@ impl DpmHev {
             .operating
             .iter()
             .map(|o| o.map_or(f64::NAN, |o| o.motor_pwr_w))
+            .collect();
+        problem.fuel_kg = problem
+            .operating
+            .iter()
+            .map(|o| o.map_or(f64::INFINITY, |o| o.fuel_kg))
             .collect();
         Ok(problem)
     }
@@ -359,15 +367,12 @@ impl Stage for DpmHevStage<'_> {
     #[inline(always)]
     fn transitions_from(&self, state: f64, next: &mut [f64], cost: &mut [f64]) {
         let battery = BatteryAt::new(state);
-        let powers = &self.problem.motor_pwr_w[self.n * self.operating.len()..][..next.len()];
-        for ((n, &p), (g, op)) in next
-            .iter_mut()
-            .zip(powers)
-            .zip(cost.iter_mut().zip(self.operating))
-        {
+        let at = self.n * self.operating.len();
+        let powers = &self.problem.motor_pwr_w[at..][..next.len()];
+        for (n, &p) in next.iter_mut().zip(powers) {
             *n = battery.next_or_nan(p);
-            *g = op.map_or(f64::INFINITY, |o| o.fuel_kg);
         }
+        cost.copy_from_slice(&self.problem.fuel_kg[at..][..cost.len()]);
     }
 
     #[inline]
