@@ -215,13 +215,16 @@ fn first_search_steps(
     nox_0_g: f64,
     target: f64,
 ) -> Vec<f64> {
-    [(target, s.target_tolerance), (nox_0_g, s.equal_nox_tolerance)]
-        .into_iter()
-        .filter_map(|(t, tol)| {
-            let (a, b) = unresolved_bracket(points, t, tol)?;
-            Some(Bracketing::new().next(&points[a], &points[b], t))
-        })
-        .collect()
+    [
+        (target, s.target_tolerance),
+        (nox_0_g, s.equal_nox_tolerance),
+    ]
+    .into_iter()
+    .filter_map(|(t, tol)| {
+        let (a, b) = unresolved_bracket(points, t, tol)?;
+        Some(Bracketing::new().next(&points[a], &points[b], t))
+    })
+    .collect()
 }
 
 /// Which of the searches after the sweep to run.

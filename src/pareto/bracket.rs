@@ -93,14 +93,24 @@ mod tests {
         let mut steps = 0;
         while b.weight / a.weight >= 1.001 {
             let w = search.next(&a, &b, 1.9);
-            assert!(w > a.weight && w < b.weight, "step {w} outside ({}, {})", a.weight, b.weight);
+            assert!(
+                w > a.weight && w < b.weight,
+                "step {w} outside ({}, {})",
+                a.weight,
+                b.weight
+            );
             if nox(w) > 1.9 {
                 a = point(w, nox(w));
             } else {
                 b = point(w, nox(w));
             }
             steps += 1;
-            assert!(steps <= 30, "bracket ({}, {}) after 30 steps", a.weight, b.weight);
+            assert!(
+                steps <= 30,
+                "bracket ({}, {}) after 30 steps",
+                a.weight,
+                b.weight
+            );
         }
         assert!(a.weight < 3.0 && b.weight >= 3.0);
     }

@@ -62,7 +62,11 @@ impl BatteryAt {
     /// the last bit).
     #[inline(always)]
     pub(super) fn next_or_nan(&self, motor_pwr_w: f64) -> f64 {
-        let d = if motor_pwr_w > 0.0 { self.dis } else { self.chg };
+        let d = if motor_pwr_w > 0.0 {
+            self.dis
+        } else {
+            self.chg
+        };
         let disc = self.voc_sq - d.four_r * motor_pwr_w;
         let ib = (self.voc - disc.max(0.0).sqrt()) * d.c_over_two_r;
         if disc >= 0.0 && ib.abs() <= d.i_max {
