@@ -189,10 +189,8 @@ fn sweep(input: &SweepInput, s: &SweepSettings) -> Result<Front, OcpError> {
     fill.extend(first_search_steps(&points, s, input.nox_0_g, target));
     fill.sort_by(f64::total_cmp);
     fill.dedup();
-    if !fill.is_empty() {
-        points.extend(input.solve_all(&fill)?);
-        sort_by_weight(&mut points);
-    }
+    points.extend(input.solve_all(&fill)?);
+    sort_by_weight(&mut points);
     let square = argmin_nox(&points);
     let reachable = points[square].nox_g <= target;
     Ok(Front {
@@ -315,15 +313,28 @@ fn refine_with(
 ) -> Result<usize, OcpError> {
     let mut added = 0;
     let mut search = Bracketing::new();
-    while added < max_iter {
-        let Some((a, b)) = unresolved_bracket(&front.points, target, tol) else {
-            break;
-        };
-        let w = search.next(&front.points[a], &front.points[b], target);
-        front.insert(solve(w)?);
+    while added < max_iter && search_step(solve, &mut search, front, target, tol)? {
         added += 1;
     }
     Ok(added)
+}
+
+/// One step of a search for NOx = `target`: solves the next weight of
+/// `search` in the unresolved bracket ([`unresolved_bracket`]) and adds it
+/// to the front; false (nothing solved) when there is no such bracket.
+fn search_step(
+    solve: &Solve,
+    search: &mut Bracketing,
+    front: &mut Front,
+    target: f64,
+    tol: f64,
+) -> Result<bool, OcpError> {
+    let Some((a, b)) = unresolved_bracket(&front.points, target, tol) else {
+        return Ok(false);
+    };
+    let w = search.next(&front.points[a], &front.points[b], target);
+    front.insert(solve(w)?);
+    Ok(true)
 }
 
 /// The neighbouring points (a, b) whose NOx brackets `target`
@@ -385,11 +396,9 @@ fn find_triangle(
             front.triangle_nox_g = pts[i].nox_g;
             return Ok(());
         }
-        let Some((a, b)) = unresolved_bracket(pts, target, s.target_tolerance) else {
+        if !search_step(solve, &mut search, front, target, s.target_tolerance)? {
             break;
-        };
-        let w = search.next(&pts[a], &pts[b], target);
-        front.insert(solve(w)?);
+        }
     }
     let (h2, nox) = interpolate_at_nox(&front.points, target);
     front.triangle_h2_g = h2;
@@ -627,18 +636,11 @@ mod tests {
     /// out of reach (the highway cycle).
     #[test]
     fn solving_ahead_gives_the_bits_of_the_sequential_searches() {
-        use crate::coarse_grid;
+        use crate::coarse_grid::{self, Setup};
         use crate::cycle::standard::{standard_cycles, wltc_class3b};
-        use crate::cycle::GradeOptions;
-        use crate::mission::Mission;
-        use crate::simulate::simulate_base;
         use crate::vehicle::{Arch, VehicleParams};
         let params = VehicleParams::default();
-        let (grid, dp, s) = (
-            coarse_grid::candidates(),
-            coarse_grid::dp(),
-            coarse_grid::sweep(),
-        );
+        let s = coarse_grid::sweep();
         let highway = standard_cycles()
             .unwrap()
             .into_iter()
@@ -646,29 +648,14 @@ mod tests {
             .unwrap();
         let mut reachable = [false, false];
         for cycle in [wltc_class3b().unwrap(), highway] {
-            let mission = Mission::from_cycle(&cycle, &GradeOptions::default()).unwrap();
-            let base = simulate_base(&params, &mission).unwrap();
             for arch in Arch::HYBRIDS {
-                let set = CandidateSet::build(&params, arch, &mission, &grid);
-                let input = SweepInput {
-                    set: &set,
-                    battery: &params.battery,
-                    dt: mission.dt_s,
-                    dp: &dp,
-                    nox_0_g: base.nox_g,
-                };
+                let setup = Setup::new(&params, &cycle, arch);
+                let input = setup.input(&params);
                 let ahead = compute_front(&input, &s).unwrap();
                 let mut plain = sweep(&input, &s).unwrap();
-                let target = s.s_tri_nox_share * base.nox_g;
-                searches(
-                    &|w| input.solve(w),
-                    &s,
-                    &mut plain,
-                    base.nox_g,
-                    target,
-                    Search::Both,
-                )
-                .unwrap();
+                let (nox_0, target) = (setup.nox_0_g, s.s_tri_nox_share * setup.nox_0_g);
+                let solve = |w| input.solve(w);
+                searches(&solve, &s, &mut plain, nox_0, target, Search::Both).unwrap();
                 let bits = |f: &Front| {
                     let pts: Vec<[u64; 4]> = f
                         .points

@@ -6,49 +6,26 @@ use super::verify::{self, Violation};
 use super::*;
 use crate::coarse_grid;
 use crate::cycle::standard::wltc_class3b;
-use crate::cycle::GradeOptions;
-use crate::pareto::{compute_front, SweepInput};
-use crate::simulate::simulate_base;
+use crate::pareto::compute_front;
 
 struct Case {
     params: VehicleParams,
-    mission: Mission,
     arch: Arch,
-    set: CandidateSet,
+    setup: coarse_grid::Setup,
     front: Front,
-    nox_0_g: f64,
-    dp: DpSettings,
 }
 
 /// The front of `arch` on the WLTC on a coarse grid: quick; the invariants
 /// hold on any grid.
 fn wltc(arch: Arch) -> Case {
     let params = VehicleParams::default();
-    let (grid, dp, sweep) = (
-        coarse_grid::candidates(),
-        coarse_grid::dp(),
-        coarse_grid::sweep(),
-    );
-    let cycle = wltc_class3b().unwrap();
-    let mission = Mission::from_cycle(&cycle, &GradeOptions::default()).unwrap();
-    let base = simulate_base(&params, &mission).unwrap();
-    let set = CandidateSet::build(&params, arch, &mission, &grid);
-    let input = SweepInput {
-        set: &set,
-        battery: &params.battery,
-        dt: mission.dt_s,
-        dp: &dp,
-        nox_0_g: base.nox_g,
-    };
-    let front = compute_front(&input, &sweep).unwrap();
+    let setup = coarse_grid::Setup::new(&params, &wltc_class3b().unwrap(), arch);
+    let front = compute_front(&setup.input(&params), &coarse_grid::sweep()).unwrap();
     Case {
         params,
-        mission,
         arch,
-        set,
+        setup,
         front,
-        nox_0_g: base.nox_g,
-        dp,
     }
 }
 
@@ -56,11 +33,11 @@ impl Case {
     fn trace(&self, strategies: &[Strategy]) -> Vec<Trajectory> {
         let input = TraceInput {
             params: &self.params,
-            mission: &self.mission,
+            mission: &self.setup.mission,
             arch: self.arch,
-            set: &self.set,
-            dp: &self.dp,
-            nox_0_g: self.nox_0_g,
+            set: &self.setup.set,
+            dp: &self.setup.dp,
+            nox_0_g: self.setup.nox_0_g,
         };
         compute(&input, &self.front, strategies).unwrap()
     }
@@ -83,12 +60,12 @@ fn rel(a: f64, b: f64) -> f64 {
 fn wltc_trajectories_sum_to_their_points_and_keep_soc_and_power_balance() {
     for arch in Arch::HYBRIDS {
         let case = wltc(arch);
-        let dt = case.mission.dt_s;
+        let dt = case.setup.mission.dt_s;
         let b = &case.params.battery;
         for t in case.trace(&ALL) {
             let (rows, info) = (&t.rows, &t.info);
             let what = format!("{arch} {}", info.strategy);
-            assert_eq!(rows.len(), case.mission.len(), "{what}");
+            assert_eq!(rows.len(), case.setup.mission.len(), "{what}");
             let h2: f64 = rows.iter().map(|r| r.h2_gps * dt).sum();
             let nox: f64 = rows.iter().map(|r| r.nox_mgps * 1e-3 * dt).sum();
             assert!(
@@ -217,7 +194,7 @@ fn verify_detects_each_broken_invariant() {
     let case = wltc(Arch::Mixed);
     let t = case.trace(&[Strategy::Star]).remove(0);
     let point = &case.front.points[case.front.star];
-    let (b, dt) = (&case.params.battery, case.mission.dt_s);
+    let (b, dt) = (&case.params.battery, case.setup.mission.dt_s);
     assert_eq!(verify::check(&t.rows, point, b, dt), Ok(()));
     let broken = |f: &dyn Fn(&mut Vec<TrajectoryRow>)| {
         let mut rows = t.rows.clone();
@@ -368,13 +345,13 @@ fn a_written_folder_reads_back_and_a_short_file_is_named() {
     let case = wltc(Arch::Series);
     let t = case.trace(&[Strategy::Star, Strategy::MinNox]);
     let manifest = TrajectoryManifest {
-        mission: case.mission.name.clone(),
-        dt_s: case.mission.dt_s,
-        stages: case.mission.len(),
+        mission: case.setup.mission.name.clone(),
+        dt_s: case.setup.mission.dt_s,
+        stages: case.setup.mission.len(),
         vehicle: None,
         convention: Convention::Fair,
         h2_0_g: 1.0,
-        nox_0_g: case.nox_0_g,
+        nox_0_g: case.setup.nox_0_g,
         trajectories: Vec::new(),
     };
     let d = tempfile::tempdir().unwrap();
