@@ -146,10 +146,10 @@ type Solve<'a> = dyn Fn(f64) -> Result<OperatingPoint, OcpError> + Sync + 'a;
 /// Computes the front: λ_N = 0, a ×4 ladder ([`first_ladder`]) from λ_ref = H2★/NOx★ until
 /// NOx stops falling, log-spaced fill points up to `min_points` together with
 /// the first step of each search, then S▲ and the points near NOx₀ for S⁻⁻
-/// ([`refine_at_nox`]). The two searches are
-/// sequential (S⁻⁻ sees the points S▲ added); [`solve_ahead`] runs them side
-/// by side first, and the sequential pass takes a point solved ahead wherever
-/// it asks for exactly that weight, so the front is the same bits.
+/// ([`refine_at_nox`]). The two searches are sequential (S⁻⁻ sees the points
+/// S▲ added); [`solve_ahead`] runs them side by side first, and the
+/// sequential pass takes a point solved ahead wherever it asks for exactly
+/// that weight, so the front is the same bits.
 pub fn compute_front(input: &SweepInput, s: &SweepSettings) -> Result<Front, OcpError> {
     let mut front = sweep(input, s)?;
     let target = s.s_tri_nox_share * input.nox_0_g;
@@ -289,10 +289,11 @@ fn solve_ahead(
 /// ln NOx over ln λ_N ([`bracket`]) between the two neighbouring weights
 /// whose NOx brackets the target, until a point lies within `tol`·target,
 /// the weights are within 0.1 % of each other (NOx jumps there: the front
-/// has a gap that no weight reaches), or `max_iter` weights were solved. S⁻⁻ is read off the front by linear
-/// interpolation, which overestimates H2 across a wide gap of a convex
-/// front; the default sweep spaces weights by λ_N, not by NOx, and can
-/// leave such a gap around NOx₀. Returns the number of points added.
+/// has a gap that no weight reaches), or `max_iter` weights were solved.
+/// S⁻⁻ is read off the front by linear interpolation, which overestimates H2
+/// across a wide gap of a convex front; the default sweep spaces weights by
+/// λ_N, not by NOx, and can leave such a gap around NOx₀. Returns the number
+/// of points added.
 pub fn refine_at_nox(
     input: &SweepInput,
     front: &mut Front,
