@@ -6,6 +6,8 @@ use h2hev::trajectory::{Strategy, TrajectoryError};
 use h2hev::vehicle::{Arch, Convention};
 use std::path::PathBuf;
 
+#[cfg(test)]
+mod example_lines;
 mod examples;
 mod sumo_inputs;
 #[cfg(feature = "sumo")]

@@ -3,7 +3,11 @@
 //! the repository's committed files (the binary's unit tests check that the
 //! long ones parse).
 
+#[path = "../src/cli/example_lines.rs"]
+mod example_lines;
+
 use assert_cmd::Command;
+use example_lines::{commands as examples, words};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -52,37 +56,6 @@ fn all_commands() -> Vec<Vec<String>> {
         out.push(path);
     }
     out.sort();
-    out
-}
-
-/// The example commands under `Examples:`, each with whether the `#` line
-/// above it says it takes minutes.
-fn examples(help: &str) -> Vec<(String, bool)> {
-    let mut out = Vec::new();
-    let mut long = false;
-    for line in help.lines().skip_while(|l| l.trim() != "Examples:") {
-        let line = line.trim();
-        if let Some(comment) = line.strip_prefix('#') {
-            long = comment.contains("minute");
-        } else if line.starts_with("h2hev ") {
-            out.push((line.to_string(), long));
-        }
-    }
-    out
-}
-
-/// A command line split at spaces, `"..."` kept together.
-fn words(line: &str) -> Vec<String> {
-    let mut out = vec![String::new()];
-    let mut quoted = false;
-    for c in line.chars() {
-        match c {
-            '"' => quoted = !quoted,
-            ' ' if !quoted => out.push(String::new()),
-            _ => out.last_mut().unwrap().push(c),
-        }
-    }
-    out.retain(|w| !w.is_empty());
     out
 }
 
@@ -139,20 +112,7 @@ fn every_command_has_examples_and_the_quick_ones_run() {
 }
 
 #[test]
-fn the_example_helpers_find_commands_marks_and_quoted_words() {
-    let help =
-        "Usage: x\n\nExamples:\n  h2hev a\n  # slow (minutes):\n  h2hev b --via \"1,2;3,4\"\n";
-    assert_eq!(
-        examples(help),
-        [
-            ("h2hev a".to_string(), false),
-            ("h2hev b --via \"1,2;3,4\"".to_string(), true)
-        ]
-    );
-    assert_eq!(
-        words("h2hev b --via \"1,2;3,4\""),
-        ["h2hev", "b", "--via", "1,2;3,4"]
-    );
+fn subcommands_are_read_from_the_commands_list() {
     assert_eq!(
         subcommands("Commands:\n  one  x\n  help  y\n\nOptions:\n"),
         ["one"]

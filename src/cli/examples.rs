@@ -207,48 +207,9 @@ Examples:
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::cli::example_lines::{commands, words};
     use crate::cli::Cli;
     use clap::{CommandFactory, Parser};
-
-    /// The example commands of a help text: the lines after `Examples:` that
-    /// start with `  h2hev `, each with whether a `#` line above it marks it as
-    /// long (mentions minutes).
-    pub fn commands(help: &str) -> Vec<(String, bool)> {
-        let mut out = Vec::new();
-        let mut long = false;
-        for line in help.lines().skip_while(|l| l.trim() != "Examples:") {
-            let line = line.trim();
-            if let Some(comment) = line.strip_prefix('#') {
-                long = comment.contains("minute");
-            } else if line.starts_with("h2hev ") {
-                out.push((line.to_string(), long));
-            }
-        }
-        out
-    }
-
-    /// Splits a command line at spaces, keeping `"..."` together (no other
-    /// shell syntax is used in the examples).
-    pub fn words(line: &str) -> Vec<String> {
-        let mut out = Vec::new();
-        let mut word = String::new();
-        let mut quoted = false;
-        for c in line.chars() {
-            match c {
-                '"' => quoted = !quoted,
-                ' ' if !quoted => {
-                    if !word.is_empty() {
-                        out.push(std::mem::take(&mut word));
-                    }
-                }
-                _ => word.push(c),
-            }
-        }
-        if !word.is_empty() {
-            out.push(word);
-        }
-        out
-    }
 
     /// Every command and subcommand, as the words before its options.
     fn all_commands() -> Vec<(Vec<String>, clap::Command)> {
@@ -293,9 +254,5 @@ mod tests {
         assert_eq!(found.len(), 5);
         assert!(!found[0].1 && !found[1].1, "the three-cycle study is quick");
         assert!(found[2].1 && found[4].1, "the Monaco shards take minutes");
-        assert_eq!(
-            words(r#"h2hev a --via "1,2;3,4" --to 5"#),
-            ["h2hev", "a", "--via", "1,2;3,4", "--to", "5"]
-        );
     }
 }
