@@ -168,19 +168,22 @@ pub fn read_study(src: &StudySource, cycle_dirs: &[PathBuf]) -> Result<Study, An
     check_finite(&dir.missions(), &rows)?;
     let grade = manifest.settings.grade();
     // One mission per id (its rows share the cycle), in parallel; the
-    // results are collected in id order.
+    // results are collected in id order, and the first failure in that
+    // order is the error (whichever thread fails first).
     let mut ids: BTreeMap<&str, &str> = BTreeMap::new();
     for r in &rows {
         ids.insert(&r.key.mission_id, &r.key.input_fnv1a64);
     }
     let ids: Vec<(&str, &str)> = ids.into_iter().collect();
-    let missions: BTreeMap<&str, crate::mission::Mission> = ids
+    let loaded: Vec<Result<(&str, crate::mission::Mission), AnalyseError>> = ids
         .par_iter()
         .map(|(id, hash)| {
             let path = cycle_path(id, &manifest, cycle_dirs)?;
             Ok((*id, mission_of(&path, id, hash, &grade)?))
         })
-        .collect::<Result<_, AnalyseError>>()?;
+        .collect();
+    let missions: BTreeMap<&str, crate::mission::Mission> =
+        loaded.into_iter().collect::<Result<_, AnalyseError>>()?;
     let features = rows
         .iter()
         .map(|r| {

@@ -89,11 +89,13 @@ impl Evaluator<'_> {
             return r;
         }
         let settings = grid.settings();
-        let runs = self
+        // In cycle order first: the note names the first cycle that fails.
+        let runs: Vec<Result<_, _>> = self
             .cycles
             .par_iter()
             .map(|(which, cycle)| run_cycle(&params, &settings, *which, cycle))
-            .collect::<Result<Vec<_>, _>>();
+            .collect();
+        let runs = runs.into_iter().collect::<Result<Vec<_>, _>>();
         let runs = match runs {
             Ok(runs) => runs,
             Err(e) => {

@@ -154,10 +154,13 @@ pub fn run_cycle(
     let base = simulate_base(params, &mission)?;
     // The hybrids are independent: in parallel (the root finding for S▲ inside
     // one front is sequential, so this is what keeps both cores busy).
-    let archs = Arch::HYBRIDS
+    // Collected in order first, so that the error is the first hybrid's
+    // that fails, whichever thread fails first.
+    let archs: Vec<Result<_, _>> = Arch::HYBRIDS
         .par_iter()
         .map(|&a| evaluate_arch(params, &mission, &base, a, settings))
-        .collect::<Result<Vec<_>, _>>()?;
+        .collect();
+    let archs = archs.into_iter().collect::<Result<Vec<_>, _>>()?;
     Ok(CycleRun {
         which,
         name: cycle.name.clone(),
