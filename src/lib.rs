@@ -22,6 +22,7 @@ pub mod mission;
 pub mod numfmt;
 pub mod ocp;
 pub mod paper;
+pub mod parallel;
 pub mod pareto;
 pub mod realism;
 pub mod report;

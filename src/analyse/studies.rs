@@ -3,9 +3,9 @@
 
 use super::features::{braking_share, mission_of, MissionFeatures};
 use super::AnalyseError;
+use crate::parallel::try_map;
 use crate::study::{read_result_set, Manifest, StudyDir, StudyRow};
 use crate::vehicle::{Arch, VehicleSpec};
-use rayon::prelude::*;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -168,22 +168,18 @@ pub fn read_study(src: &StudySource, cycle_dirs: &[PathBuf]) -> Result<Study, An
     check_finite(&dir.missions(), &rows)?;
     let grade = manifest.settings.grade();
     // One mission per id (its rows share the cycle), in parallel; the
-    // results are collected in id order, and the first failure in that
-    // order is the error (whichever thread fails first).
+    // results come in id order, and so does the error.
     let mut ids: BTreeMap<&str, &str> = BTreeMap::new();
     for r in &rows {
         ids.insert(&r.key.mission_id, &r.key.input_fnv1a64);
     }
     let ids: Vec<(&str, &str)> = ids.into_iter().collect();
-    let loaded: Vec<Result<(&str, crate::mission::Mission), AnalyseError>> = ids
-        .par_iter()
-        .map(|(id, hash)| {
-            let path = cycle_path(id, &manifest, cycle_dirs)?;
-            Ok((*id, mission_of(&path, id, hash, &grade)?))
-        })
-        .collect();
-    let missions: BTreeMap<&str, crate::mission::Mission> =
-        loaded.into_iter().collect::<Result<_, AnalyseError>>()?;
+    let missions: BTreeMap<&str, crate::mission::Mission> = try_map(&ids, |(id, hash)| {
+        let path = cycle_path(id, &manifest, cycle_dirs)?;
+        Ok::<_, AnalyseError>((*id, mission_of(&path, id, hash, &grade)?))
+    })?
+    .into_iter()
+    .collect();
     let features = rows
         .iter()
         .map(|r| {

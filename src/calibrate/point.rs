@@ -9,8 +9,8 @@ use super::apply::apply;
 use super::spec::{CalibrationSpec, GridSpec};
 use crate::cycle::Cycle;
 use crate::paper::{run_cycle, PaperCycle};
+use crate::parallel::try_map;
 use crate::vehicle::VehicleParams;
-use rayon::prelude::*;
 use std::path::Path;
 
 /// Cost of a point that breaks a hard constraint or cannot be evaluated.
@@ -89,13 +89,9 @@ impl Evaluator<'_> {
             return r;
         }
         let settings = grid.settings();
-        // In cycle order first: the note names the first cycle that fails.
-        let runs: Vec<Result<_, _>> = self
-            .cycles
-            .par_iter()
-            .map(|(which, cycle)| run_cycle(&params, &settings, *which, cycle))
-            .collect();
-        let runs = runs.into_iter().collect::<Result<Vec<_>, _>>();
+        let runs = try_map(&self.cycles, |(which, cycle)| {
+            run_cycle(&params, &settings, *which, cycle)
+        });
         let runs = match runs {
             Ok(runs) => runs,
             Err(e) => {

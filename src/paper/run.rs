@@ -9,9 +9,9 @@ use crate::mission::{Features, Mission};
 use crate::pareto::pareto_points;
 use crate::simulate::simulate_base;
 
+use crate::parallel::try_map;
 use crate::study::fnv1a64_hex;
 use crate::vehicle::{Arch, Convention, VehicleParams};
-use rayon::prelude::*;
 use serde::Serialize;
 use std::time::Instant;
 
@@ -154,13 +154,9 @@ pub fn run_cycle(
     let base = simulate_base(params, &mission)?;
     // The hybrids are independent: in parallel (the root finding for S▲ inside
     // one front is sequential, so this is what keeps both cores busy).
-    // Collected in order first, so that the error is the first hybrid's
-    // that fails, whichever thread fails first.
-    let archs: Vec<Result<_, _>> = Arch::HYBRIDS
-        .par_iter()
-        .map(|&a| evaluate_arch(params, &mission, &base, a, settings))
-        .collect();
-    let archs = archs.into_iter().collect::<Result<Vec<_>, _>>()?;
+    let archs = try_map(&Arch::HYBRIDS, |&a| {
+        evaluate_arch(params, &mission, &base, a, settings)
+    })?;
     Ok(CycleRun {
         which,
         name: cycle.name.clone(),
