@@ -132,15 +132,50 @@ def insert(sumo, trip: Trip, stop_lane: int | None = None, type_id: str = VTYPE_
 
 @dataclass
 class RunState:
-    """Mission bookkeeping during the simulation."""
+    """Mission bookkeeping during the simulation.
+
+    `needed`: how many kept missions (arrived, not teleported, not braking
+    harder than MAX_ACCEL_MPS2) the request still wants from this run, in
+    vehicle-id order. The run may stop once the missions with the lowest
+    ids are all settled and hold that many kept ones (`have_needed`).
+    """
     trips: dict[str, Trip]
+    needed: int = 0
     traces: dict[str, Trace] = field(default_factory=dict)
     finished: set = field(default_factory=set)
     teleported: set = field(default_factory=set)
+    harsh: set = field(default_factory=set)
+    order: list = field(default_factory=list)
+    settled_prefix: int = 0
+    kept_in_prefix: int = 0
+
+    def __post_init__(self):
+        self.order = sorted(self.trips)
 
     def pending(self) -> bool:
         """True while some mission vehicle has neither arrived nor teleported."""
         return len(self.finished) + len(self.teleported) < len(self.trips)
+
+    def have_needed(self) -> bool:
+        """True once the settled missions with the lowest ids hold `needed` kept ones.
+
+        Nothing a later step simulates changes a settled mission, so these are
+        the missions a run to the end would return first.
+        """
+        while self.settled_prefix < len(self.order):
+            vid = self.order[self.settled_prefix]
+            if vid in self.teleported:
+                pass
+            elif vid in self.finished:
+                self.kept_in_prefix += vid not in self.harsh
+            else:
+                break
+            self.settled_prefix += 1
+        return 0 < self.needed <= self.kept_in_prefix
+
+    def prefix(self) -> set:
+        """The ids of the settled missions counted by `have_needed`."""
+        return set(self.order[:self.settled_prefix])
 
 
 def step(sumo, state: RunState) -> None:
@@ -154,6 +189,8 @@ def step(sumo, state: RunState) -> None:
         if vid in state.traces and vid not in state.teleported:
             state.traces[vid].close_at_standstill(state.trips[vid].arrival_pos)
             state.finished.add(vid)
+            if peak_acceleration(state.traces[vid]) > MAX_ACCEL_MPS2:
+                state.harsh.add(vid)
     for vid in sumo.simulation.getDepartedIDList():
         if vid in state.trips:
             state.traces[vid] = Trace(depart_s=now)
@@ -267,8 +304,10 @@ def run_block(setup: Setup, block: int, log_path: str, before: BlockResult) -> B
             is_mission = trip.vehicle_id.startswith("m")
             insert(sumo, trip, net.car_lane[trip.edges[-1]] if is_mission else None,
                    mission_type if is_mission else VTYPE_ID)
-        state = RunState({t.vehicle_id: t for t in trips})
-        while state.pending() and sumo.simulation.getTime() < limit:
+        state = RunState({t.vehicle_id: t for t in trips},
+                         needed=setup.wanted - len(before.missions))
+        while state.pending() and sumo.simulation.getTime() < limit \
+                and not state.have_needed():
             step(sumo, state)
             now = sumo.simulation.getTime()
             if setup.progress is not None and now % PROGRESS_EVERY_S == 0:
@@ -277,12 +316,26 @@ def run_block(setup: Setup, block: int, log_path: str, before: BlockResult) -> B
         simulated = float(sumo.simulation.getTime())
     finally:
         sumo.close()
-    harsh = {v for v in state.finished if peak_acceleration(state.traces[v]) > MAX_ACCEL_MPS2}
-    return BlockResult([mission_record(v, state.trips[v].edges, state.traces[v])
-                        for v in sorted(state.finished - harsh)],
-                       len(state.teleported),
-                       len(trips) - len(state.finished) - len(state.teleported),
-                       len(harsh), simulated)
+    return block_result(state, len(trips), simulated)
+
+
+def block_result(state: RunState, n_trips: int, simulated: float) -> BlockResult:
+    """The kept missions of a run, sorted by id, and its drop counts.
+
+    A run stopped early (`RunState.have_needed`) returns and counts only the
+    settled missions with the lowest ids: the later ones were not needed,
+    and a run to the end might have kept or dropped them.
+    """
+    if state.have_needed():
+        counted = state.prefix()
+        n_trips = len(counted)
+    else:
+        counted = set(state.trips)
+    kept = sorted((state.finished - state.harsh) & counted)
+    teleported = len(state.teleported & counted)
+    return BlockResult([mission_record(v, state.trips[v].edges, state.traces[v]) for v in kept],
+                       teleported, n_trips - len(state.finished & counted) - teleported,
+                       len(state.harsh & counted), simulated)
 
 
 def append_log(log_path: str, block: int, block_log: str) -> None:

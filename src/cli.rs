@@ -1,7 +1,10 @@
 //! Command-line definitions (clap only; the work is done in `commands`).
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use h2hev::ocp::DpSettings;
+use h2hev::pareto::SweepSettings;
 use h2hev::study::Shard;
+use h2hev::vehicle::candidates::CandidateGrid;
 use h2hev::trajectory::{Strategy, TrajectoryError};
 use h2hev::vehicle::{Arch, Convention};
 use std::path::PathBuf;
@@ -215,25 +218,25 @@ pub struct InputArgs {
 #[derive(Args, Debug, Clone)]
 pub struct GridArgs {
     /// SoC grid step.
-    #[arg(long, default_value_t = 0.002)]
+    #[arg(long, default_value_t = DpSettings::default().soc_step)]
     pub soc_step: f64,
     /// Engine torque levels per engine speed.
-    #[arg(long, default_value_t = 40)]
+    #[arg(long, default_value_t = CandidateGrid::default().engine_torque_steps)]
     pub torque_steps: usize,
     /// Engine speed levels of the series generator set.
-    #[arg(long, default_value_t = 22)]
+    #[arg(long, default_value_t = CandidateGrid::default().engine_speed_steps)]
     pub speed_steps: usize,
     /// Split levels of the mixed vehicle's electric torque.
-    #[arg(long, default_value_t = 11)]
+    #[arg(long, default_value_t = CandidateGrid::default().split_steps)]
     pub split_steps: usize,
     /// Least number of points per front.
-    #[arg(long, default_value_t = 20)]
+    #[arg(long, default_value_t = SweepSettings::default().min_points)]
     pub points: usize,
     /// Keep candidates dominated in (P_b, H2, NOx).
     #[arg(long)]
     pub no_prune: bool,
     /// Width of the final-SoC window [target, target + width].
-    #[arg(long, default_value_t = 0.0005)]
+    #[arg(long, default_value_t = DpSettings::default().final_soc_window)]
     pub final_soc_window: f64,
 }
 

@@ -35,7 +35,9 @@ pub use error::{Infeasible, OcpError};
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct DpSettings {
-    /// SoC grid step.
+    /// SoC grid step (default 0.004: the coarsest step that keeps every KPI
+    /// of the standard cycles within 0.4 pp of the 0.001 grid; README
+    /// "Convergence and the default grid").
     pub soc_step: f64,
     /// Width δ of the final-SoC window [SoC_target, SoC_target + δ].
     pub final_soc_window: f64,
@@ -44,7 +46,7 @@ pub struct DpSettings {
 impl Default for DpSettings {
     fn default() -> Self {
         Self {
-            soc_step: 0.002,
+            soc_step: 0.004,
             final_soc_window: 5e-4,
         }
     }

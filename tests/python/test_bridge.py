@@ -18,6 +18,7 @@ import net_grades  # noqa: E402
 import srtm  # noqa: E402
 import sumo_bridge  # noqa: E402
 import sumo_driver  # noqa: E402
+from sumo_trace import Trace  # noqa: E402
 
 SEED = 7
 MISSIONS = 3
@@ -92,6 +93,18 @@ class GeneratedMissions(unittest.TestCase):
     def test_same_seed_gives_identical_files(self):
         self.assertEqual(csv_files(self.result), csv_files(run(SEED)))
 
+    def test_a_run_stopped_once_it_has_the_missions_gives_the_same_missions(self):
+        # Fewer missions wanted: the block's run stops earlier, and the missions
+        # it returns are the first ones of the longer run, to the bit.
+        with tempfile.NamedTemporaryFile(suffix=".log") as log:
+            fewer = sumo_bridge.generate("monaco", SEED, MISSIONS - 1, demand=1.0,
+                                         duration_s=DURATION_S, log_path=log.name)
+        self.assertEqual(len(fewer["missions"]), MISSIONS - 1)
+        self.assertLessEqual(fewer["simulated_s"], self.result["simulated_s"])
+        self.assertLess(fewer["simulated_s"], DURATION_S, "stopped before the time limit")
+        head = dict(self.result, missions=self.result["missions"][:MISSIONS - 1])
+        self.assertEqual(csv_files(fewer), csv_files(head))
+
     def test_other_seed_gives_other_files(self):
         self.assertNotEqual(csv_files(self.result), csv_files(run(SEED + 1)))
 
@@ -106,6 +119,41 @@ class GeneratedMissions(unittest.TestCase):
         self.assertEqual(lines[5], "time_s,speed_mps,altitude_m,distance_m")
         self.assertEqual(len(lines), 6 + len(m["time_s"]))
         self.assertTrue(lines[6].startswith("0,0.0000,"))
+
+
+class EarlyStop(unittest.TestCase):
+    """RunState.have_needed: the settled missions with the lowest ids decide."""
+
+    def state(self, needed: int) -> "sumo_bridge.RunState":
+        trips = {f"m{n:05d}": None for n in (4, 0, 3, 1, 2)}
+        return sumo_bridge.RunState(trips, needed=needed)
+
+    def test_a_pending_low_id_holds_the_run_whatever_finished_after_it(self):
+        s = self.state(2)
+        s.finished |= {"m00001", "m00002", "m00003"}
+        self.assertFalse(s.have_needed())
+        s.finished.add("m00000")
+        self.assertTrue(s.have_needed())
+        self.assertEqual(s.prefix(), {"m00000", "m00001", "m00002", "m00003"})
+
+    def test_teleported_and_harsh_missions_are_not_counted(self):
+        s = self.state(2)
+        s.finished |= {"m00000", "m00001", "m00002"}
+        s.teleported.add("m00003")
+        s.harsh |= {"m00000", "m00002"}
+        self.assertFalse(s.have_needed())
+        s.finished.add("m00004")
+        self.assertTrue(s.have_needed())
+
+    def test_the_result_of_a_stopped_run_counts_only_its_settled_prefix(self):
+        s = self.state(1)
+        s.traces = {v: Trace(0.0) for v in s.trips}
+        s.trips = {v: sumo_bridge.Trip(v, ["e"], 0.0, 0.0, 1.0) for v in s.trips}
+        s.finished |= {"m00000", "m00001", "m00004"}
+        s.harsh.add("m00000")
+        r = sumo_bridge.block_result(s, len(s.trips), 10.0)
+        self.assertEqual([m["vehicle_id"] for m in r.missions], ["m00001"])
+        self.assertEqual((r.teleported, r.unfinished, r.hard_braking), (0, 0, 1))
 
 
 class RequestValidation(unittest.TestCase):
