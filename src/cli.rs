@@ -4,8 +4,8 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use h2hev::ocp::DpSettings;
 use h2hev::pareto::SweepSettings;
 use h2hev::study::Shard;
-use h2hev::vehicle::candidates::CandidateGrid;
 use h2hev::trajectory::{Strategy, TrajectoryError};
+use h2hev::vehicle::candidates::CandidateGrid;
 use h2hev::vehicle::{Arch, Convention};
 use std::path::PathBuf;
 

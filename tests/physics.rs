@@ -6,7 +6,7 @@ use h2hev::evaluate::{candidates, evaluate_arch, Settings};
 use h2hev::mission::Mission;
 use h2hev::ocp::{solve_weight, solve_weights};
 use h2hev::simulate::simulate_base;
-use h2hev::vehicle::{Arch, VehicleParams};
+use h2hev::vehicle::{Arch, Convention, VehicleParams};
 
 fn standard(name: &str) -> Mission {
     let c = standard_cycles()
@@ -179,10 +179,12 @@ fn fronts_are_monotone_charge_sustaining_and_forward_matches_backward() {
             );
             // The forward pass re-optimises at the true SoC: it never does worse
             // than the backward pass promised (1 % slack) and may beat the
-            // interpolated cost-to-go by a few percent at extreme weights.
+            // interpolated cost-to-go at extreme weights, where the cost is
+            // almost all λ_N·NOx (on this piece by up to 11 % with the SoC
+            // step 0.004 at λ_N ≈ 4e6, 7 % with 0.002).
             let rel = (q.forward_cost_g - q.j0_g) / q.j0_g.max(1e-9);
             assert!(
-                rel < 0.01 && rel > -0.10,
+                rel < 0.01 && rel > -0.15,
                 "{arch} weight {}: forward {} vs backward {}",
                 q.weight,
                 q.forward_cost_g,
@@ -224,24 +226,26 @@ fn weights_solved_together_equal_weights_solved_alone() {
     }
 }
 
-/// MODEL.md §9's qualitative picture on WLTC at equal NOx: every hybrid
-/// saves H2, the series one more than the parallel one, the mixed one most.
-#[test]
-fn on_wltc_every_hybrid_beats_base_at_equal_nox_series_beats_parallel_and_mixed_is_best() {
-    let p = VehicleParams::default();
+/// The H2 saving at NOx₀ of the parallel, series and mixed vehicle on WLTC
+/// under `convention`.
+fn wltc_equal_nox_savings(convention: Convention) -> [f64; 3] {
+    let p = convention.apply(&VehicleParams::default());
     let m = standard("wltc_class3b");
     let base = simulate_base(&p, &m).unwrap();
-    let saving = |a| {
+    [Arch::Parallel, Arch::Series, Arch::Mixed].map(|a| {
         evaluate_arch(&p, &m, &base, a, &Settings::standard())
             .unwrap()
             .kpis
             .equal_nox_h2_saving
-    };
-    let (par, ser, mix) = (
-        saving(Arch::Parallel),
-        saving(Arch::Series),
-        saving(Arch::Mixed),
-    );
+    })
+}
+
+/// MODEL.md §9's qualitative picture on WLTC at equal NOx, under the
+/// paper's convention: every hybrid saves H2, the series one more than the
+/// parallel one, the mixed one most.
+#[test]
+fn on_wltc_every_hybrid_beats_base_at_equal_nox_series_beats_parallel_and_mixed_is_best() {
+    let [par, ser, mix] = wltc_equal_nox_savings(Convention::Paper);
     assert!(
         par > 0.0 && ser > 0.0 && mix > 0.0,
         "savings {par} {ser} {mix}"
@@ -251,6 +255,23 @@ fn on_wltc_every_hybrid_beats_base_at_equal_nox_series_beats_parallel_and_mixed_
         "mixed {mix} not the best (parallel {par}, series {ser})"
     );
     assert!(ser > par, "series {ser} not ahead of parallel {par}");
+}
+
+/// Under the fair convention the mixed vehicle still saves most, while the
+/// series and parallel ones tie: 0.09 pp apart on the SoC step 0.001, less
+/// than `--check-convergence` moves either (README "Convergence").
+#[test]
+fn under_the_fair_convention_mixed_is_best_and_series_ties_parallel_on_wltc() {
+    let [par, ser, mix] = wltc_equal_nox_savings(Convention::Fair);
+    assert!(par > 0.0 && ser > 0.0, "savings {par} {ser}");
+    assert!(
+        mix > par + 0.01 && mix > ser + 0.01,
+        "mixed {mix} not ahead by 1 pp (parallel {par}, series {ser})"
+    );
+    assert!(
+        (ser - par).abs() <= 0.003,
+        "series {ser} and parallel {par} more than 0.3 pp apart"
+    );
 }
 
 #[test]
