@@ -61,7 +61,7 @@ def test_bad_options_raise_with_the_reason():
         h2hev.front(path, "base")
     with pytest.raises(ValueError, match="unknown architecture `hybrid`"):
         h2hev.front(path, "mixed,hybrid")
-    with pytest.raises(TypeError, match="soc_stp: unknown grid option.*soc_step=0.002"):
+    with pytest.raises(TypeError, match="soc_stp: unknown grid option.*soc_step=0.004"):
         h2hev.front(path, "mixed", soc_stp=0.01)
     with pytest.raises(ValueError, match="0.5"):
         h2hev.front(path, "mixed", soc_step=0.5)
