@@ -145,7 +145,7 @@ class RunState:
     finished: set = field(default_factory=set)
     teleported: set = field(default_factory=set)
     harsh: set = field(default_factory=set)
-    order: list = field(default_factory=list)
+    order: list = field(init=False)
     settled_prefix: int = 0
     kept_in_prefix: int = 0
 
@@ -316,25 +316,21 @@ def run_block(setup: Setup, block: int, log_path: str, before: BlockResult) -> B
         simulated = float(sumo.simulation.getTime())
     finally:
         sumo.close()
-    return block_result(state, len(trips), simulated)
+    return block_result(state, simulated)
 
 
-def block_result(state: RunState, n_trips: int, simulated: float) -> BlockResult:
+def block_result(state: RunState, simulated: float) -> BlockResult:
     """The kept missions of a run, sorted by id, and its drop counts.
 
     A run stopped early (`RunState.have_needed`) returns and counts only the
     settled missions with the lowest ids: the later ones were not needed,
     and a run to the end might have kept or dropped them.
     """
-    if state.have_needed():
-        counted = state.prefix()
-        n_trips = len(counted)
-    else:
-        counted = set(state.trips)
+    counted = state.prefix() if state.have_needed() else set(state.trips)
     kept = sorted((state.finished - state.harsh) & counted)
     teleported = len(state.teleported & counted)
     return BlockResult([mission_record(v, state.trips[v].edges, state.traces[v]) for v in kept],
-                       teleported, n_trips - len(state.finished & counted) - teleported,
+                       teleported, len(counted) - len(state.finished & counted) - teleported,
                        len(state.harsh & counted), simulated)
 
 

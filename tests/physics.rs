@@ -232,7 +232,7 @@ fn wltc_equal_nox_savings(convention: Convention) -> [f64; 3] {
     let p = convention.apply(&VehicleParams::default());
     let m = standard("wltc_class3b");
     let base = simulate_base(&p, &m).unwrap();
-    [Arch::Parallel, Arch::Series, Arch::Mixed].map(|a| {
+    Arch::HYBRIDS.map(|a| {
         evaluate_arch(&p, &m, &base, a, &Settings::standard())
             .unwrap()
             .kpis

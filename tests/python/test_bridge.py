@@ -151,7 +151,7 @@ class EarlyStop(unittest.TestCase):
         s.trips = {v: sumo_bridge.Trip(v, ["e"], 0.0, 0.0, 1.0) for v in s.trips}
         s.finished |= {"m00000", "m00001", "m00004"}
         s.harsh.add("m00000")
-        r = sumo_bridge.block_result(s, len(s.trips), 10.0)
+        r = sumo_bridge.block_result(s, 10.0)
         self.assertEqual([m["vehicle_id"] for m in r.missions], ["m00001"])
         self.assertEqual((r.teleported, r.unfinished, r.hard_braking), (0, 0, 1))
 
