@@ -7,8 +7,8 @@
 
 use crate::components::Battery;
 use crate::ocp::{solve_weight, solve_weights, DpSettings, OcpError, OperatingPoint};
+use crate::parallel::try_map;
 use crate::vehicle::candidates::CandidateSet;
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 mod bracket;
@@ -129,14 +129,15 @@ impl SweepInput<'_> {
     }
 
     /// Solves `weights` as one family per thread (contiguous chunks, so that
-    /// neighbouring weights, whose staircases overlap most, share a pass).
+    /// neighbouring weights, whose staircases overlap most, share a pass);
+    /// an error is that of the first failing chunk ([`try_map`]).
     fn solve_all(&self, weights: &[f64]) -> Result<Vec<OperatingPoint>, OcpError> {
         let chunk = weights.len().div_ceil(rayon::current_num_threads()).max(1);
-        let chunks: Vec<Vec<OperatingPoint>> = weights
-            .par_chunks(chunk)
-            .map(|w| solve_weights(self.set, self.battery, self.dt, self.dp, w))
-            .collect::<Result<_, _>>()?;
-        Ok(chunks.into_iter().flatten().collect())
+        let chunks: Vec<&[f64]> = weights.chunks(chunk).collect();
+        let solved = try_map(&chunks, |w| {
+            solve_weights(self.set, self.battery, self.dt, self.dp, w)
+        })?;
+        Ok(solved.into_iter().flatten().collect())
     }
 }
 
