@@ -209,11 +209,18 @@ impl Iterator for Runs<'_> {
 #[inline(always)]
 fn interpolate_points(row: &Row, xn: &[f64], g: impl Fn(usize) -> f64, out: &mut [f64]) {
     for (m, (o, &x)) in out.iter_mut().zip(xn).enumerate() {
-        let v = g(m) + row.interp(x);
-        if v < *o {
-            *o = v;
-        }
+        *o = keep_lower(*o, g(m) + row.interp(x));
     }
+}
+
+/// min(o, v) for a running minimum `o` that is never NaN: a NaN `v` leaves
+/// `o`. As `f64::min` the vector loops compile it to a min and a plain
+/// store; the branch `if v < o { o = v }` compiled to a masked store, and
+/// the family path ran about 4 % slower with it (README "Scale"). The two
+/// differ only when `o` and `v` are zeros of opposite signs, equal values.
+#[inline(always)]
+fn keep_lower(o: f64, v: f64) -> f64 {
+    o.min(v)
 }
 
 /// Whether every next state in [lo, hi] lies in its cell base + m.
@@ -247,10 +254,7 @@ fn interpolate_run(row: &Row, base: usize, xn: &[f64], g: impl Fn(usize) -> f64,
             j0 + t * (j1 - j0)
         };
         let inside = x >= b_lo && x <= b_hi;
-        let total = g(m) + if inside { v } else { f64::INFINITY };
-        if total < out[m] {
-            out[m] = total;
-        }
+        out[m] = keep_lower(out[m], g(m) + if inside { v } else { f64::INFINITY });
     }
 }
 
