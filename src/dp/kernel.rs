@@ -189,10 +189,12 @@ fn min_over_candidates_any<S: Stage>(
     out.fill(f64::INFINITY);
     let mut x_next = vec![0.0; states.len()];
     let mut cost = vec![0.0; states.len()];
+    let mut frac = vec![0.0; states.len()];
     for c in 0..stage.num_candidates() {
+        let f = &mut frac;
         match stage.transition_batch(c, states, &mut x_next, &mut cost) {
-            BatchCost::Uniform(g) => accumulate(next, first, &x_next, |_| g, out),
-            BatchCost::PerState => accumulate(next, first, &x_next, |m| cost[m], out),
+            BatchCost::Uniform(g) => accumulate(next, first, &x_next, f, |_| g, out),
+            BatchCost::PerState => accumulate(next, first, &x_next, f, |m| cost[m], out),
         }
     }
 }
@@ -217,6 +219,7 @@ fn min_over_shared_any<S: SharedStage>(stage: &S, points: &[f64], targets: &mut 
     }
     let states = &points[lo..hi];
     let mut x_next = vec![0.0; states.len()];
+    let mut frac = vec![0.0; states.len()];
     let mut offers = Vec::with_capacity(targets.len());
     for c in 0..stage.num_candidates() {
         offers.clear();
@@ -230,7 +233,7 @@ fn min_over_shared_any<S: SharedStage>(stage: &S, points: &[f64], targets: &mut 
             continue;
         }
         stage.next_batch(c, states, &mut x_next);
-        accumulate_shared(targets, &offers, lo, &x_next);
+        accumulate_shared(targets, &offers, lo, &x_next, &mut frac);
     }
 }
 

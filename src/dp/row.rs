@@ -118,14 +118,17 @@ pub(super) fn accumulate(
     row: &Row,
     first: usize,
     xn: &[f64],
+    frac: &mut [f64],
     g: impl Fn(usize) -> f64,
     out: &mut [f64],
 ) {
-    for (r, base, dense) in Runs::new(row, first, xn, (row.bound.lo, row.bound.hi)) {
+    let bounds = (row.bound.lo, row.bound.hi);
+    for (r, base) in Runs::new(row, first, xn, bounds) {
         let (xs, o) = (&xn[r.clone()], &mut out[r.clone()]);
+        let t = &mut frac[r.clone()];
         let g = |m: usize| g(r.start + m);
-        if dense {
-            interpolate_run(row, base, xs, g, o);
+        if follows_cells(row, base, xs, bounds, t) {
+            interpolate_run(row, base, xs, t, g, o);
         } else {
             interpolate_points(row, xs, g, o);
         }
@@ -133,14 +136,19 @@ pub(super) fn accumulate(
 }
 
 /// The runs of the next states `xn` of the grid points `first..` that lie
-/// in [lo, hi]: `(run, base, dense)`.
+/// in [lo, hi]: `(run, base)`.
 ///
 /// One candidate moves neighbouring states by almost the same amount, so
 /// the cell of x'_j is the cell of state j shifted by a constant over long
-/// runs of j. Each run is found by bisection; `base` is the cell of its
-/// first state, and `dense` tells whether every state of the run lies in
-/// its cell base + m (then the run can be interpolated with contiguous
-/// loads, a loop the compiler vectorises; else point by point). An
+/// runs of j. Where the first and the last state in [lo, hi] have the same
+/// shift, they bound one run (states outside [lo, hi] between them take
+/// +∞ as anywhere); otherwise each run is found by bisection. `base` is the
+/// cell of a run's first state. [`follows_cells`] then tells whether every
+/// state of the run in [lo, hi] lies in its cell base + m (then the run is
+/// interpolated with contiguous loads, a loop the compiler vectorises;
+/// else point by point). A run's states take the values of
+/// [`Row::interp`] either way, so how the states are cut into runs
+/// changes no bit. An
 /// iterator rather than a callback, so that the caller's loop body is
 /// compiled in the caller (with its vector unit).
 struct Runs<'a> {
@@ -176,7 +184,7 @@ impl<'a> Runs<'a> {
 }
 
 impl Iterator for Runs<'_> {
-    type Item = (std::ops::Range<usize>, usize, bool);
+    type Item = (std::ops::Range<usize>, usize);
 
     #[inline(always)]
     fn next(&mut self) -> Option<Self::Item> {
@@ -189,19 +197,30 @@ impl Iterator for Runs<'_> {
             return None;
         }
         let shift = self.shift(j);
-        let (mut lo, mut hi) = (j, n);
-        while hi - lo > 1 {
-            let mid = lo + (hi - lo) / 2;
-            if self.inside(mid) && self.shift(mid) == shift {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
+        let mut last = n - 1;
+        while !self.inside(last) {
+            last -= 1;
         }
-        self.j = hi;
+        let hi = if self.shift(last) == shift {
+            // One shift from the first state inside to the last (the usual
+            // case): one run, and every state after it lies outside.
+            self.j = n;
+            last + 1
+        } else {
+            let (mut lo, mut hi) = (j, n);
+            while hi - lo > 1 {
+                let mid = lo + (hi - lo) / 2;
+                if self.inside(mid) && self.shift(mid) == shift {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            self.j = hi;
+            hi
+        };
         let base = ((self.first + j) as isize + shift) as usize;
-        let dense = follows_cells(self.grid, base, &self.xn[j..hi], self.bounds);
-        Some((j..hi, base, dense))
+        Some((j..hi, base))
     }
 }
 
@@ -223,28 +242,45 @@ fn keep_lower(o: f64, v: f64) -> f64 {
     o.min(v)
 }
 
-/// Whether every next state in [lo, hi] lies in its cell base + m.
+/// Whether every next state in [lo, hi] lies in its cell base + m, with
+/// `frac` set to the fractions t_m = (x'_m − x_0)/Δx − (base + m) at which
+/// [`interpolate_run`] reads the cells (the same for every member of a
+/// family).
 #[inline(always)]
-fn follows_cells(row: &Row, base: usize, xn: &[f64], (b_lo, b_hi): (f64, f64)) -> bool {
+fn follows_cells(
+    row: &Row,
+    base: usize,
+    xn: &[f64],
+    (b_lo, b_hi): (f64, f64),
+    frac: &mut [f64],
+) -> bool {
     let mut bad = false;
-    for (m, &x) in xn.iter().enumerate() {
+    for (m, (f, &x)) in frac.iter_mut().zip(xn).enumerate() {
         let t = (x - row.lo) * row.inv_step - (base as f64 + m as f64);
+        *f = t;
         bad |= (x >= b_lo && x <= b_hi) & !(0.0..=1.0).contains(&t);
     }
     !bad
 }
 
 /// out_m = min(out_m, g_m + Ĩ[J](x'_m)) for a run whose states inside the
-/// row's feasible interval lie in the cells base + m.
+/// row's feasible interval lie in the cells base + m, at the fractions
+/// `frac` of [`follows_cells`].
 #[inline(always)]
-fn interpolate_run(row: &Row, base: usize, xn: &[f64], g: impl Fn(usize) -> f64, out: &mut [f64]) {
+fn interpolate_run(
+    row: &Row,
+    base: usize,
+    xn: &[f64],
+    frac: &[f64],
+    g: impl Fn(usize) -> f64,
+    out: &mut [f64],
+) {
     let len = xn.len();
-    let (b_lo, b_hi, lo, inv) = (row.bound.lo, row.bound.hi, row.lo, row.inv_step);
-    let base_f = base as f64;
+    let (b_lo, b_hi) = (row.bound.lo, row.bound.hi);
     let vals = &row.values[base..base + len + 1];
+    let frac = &frac[..len];
     for m in 0..len {
-        let x = xn[m];
-        let t = (x - lo) * inv - (base_f + m as f64);
+        let (x, t) = (xn[m], frac[m]);
         let (j0, j1) = (vals[m], vals[m + 1]);
         let v = if t <= ON_POINT_TOL {
             j0
@@ -273,8 +309,8 @@ pub(super) struct Target<'a> {
 
 /// [`accumulate`] of one candidate for several members at once: the next
 /// states `xn` of the grid points `first..` are cut into runs of constant
-/// cell shift once (against the union of the members' feasible intervals),
-/// and each member offering the candidate (`offers`: target index and its
+/// cell shift, and their fractions `frac` computed, once (against the union
+/// of the members' feasible intervals), and each member offering the candidate (`offers`: target index and its
 /// cost) interpolates its own row on its part of each run. Every value is
 /// that of the member's [`Row::interp`], as in its own solve.
 #[inline(always)]
@@ -283,6 +319,7 @@ pub(super) fn accumulate_shared(
     offers: &[(usize, f64)],
     first: usize,
     xn: &[f64],
+    frac: &mut [f64],
 ) {
     let Some(&(t0, _)) = offers.first() else {
         return;
@@ -293,7 +330,9 @@ pub(super) fn accumulate_shared(
             let r = &targets[t].next.bound;
             (a.min(r.lo), b.max(r.hi))
         });
-    for (run, base, dense) in Runs::new(targets[t0].next, first, xn, bounds) {
+    for (run, base) in Runs::new(targets[t0].next, first, xn, bounds) {
+        let t_run = &mut frac[run.clone()];
+        let dense = follows_cells(targets[t0].next, base, &xn[run.clone()], bounds, t_run);
         for &(ti, g) in offers {
             let t = &mut targets[ti];
             let from = t.first - first;
@@ -303,10 +342,85 @@ pub(super) fn accumulate_shared(
             }
             let (xs, out) = (&xn[a..b], &mut t.out[a - from..b - from]);
             if dense {
-                interpolate_run(t.next, base + (a - run.start), xs, |_| g, out);
+                let ts = &frac[a..b];
+                interpolate_run(t.next, base + (a - run.start), xs, ts, |_| g, out);
             } else {
                 interpolate_points(t.next, xs, |_| g, out);
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Next states of the grid points 0..10 of [0, 1]: shifted up by half a
+    /// cell, except three in the middle shifted by one and a half cells,
+    /// one infeasible (NaN) and the last two beyond the feasible interval.
+    fn next_states(grid: &StateGrid) -> Vec<f64> {
+        grid.points()[..10]
+            .iter()
+            .enumerate()
+            .map(|(m, &x)| match m {
+                4..=6 => x + 0.15,
+                2 => f64::NAN,
+                8 | 9 => 0.97,
+                _ => x + 0.05,
+            })
+            .collect()
+    }
+
+    #[test]
+    fn every_cut_into_runs_gives_the_values_of_the_row() {
+        let grid = StateGrid::linspace(0.0, 1.0, 11).unwrap();
+        let values: Vec<f64> = grid
+            .points()
+            .iter()
+            .map(|x| (5.0 * x).sin() + 2.0)
+            .collect();
+        let bound = Boundary {
+            lo: 0.02,
+            j_lo: 2.1,
+            hi: 0.93,
+            j_hi: 1.0,
+        };
+        let row = Row::new(&grid, &values, bound);
+        let xn = next_states(&grid);
+        // The ends of the feasible next states share a shift, the middle
+        // does not: the one run from end to end is not dense.
+        let runs: Vec<_> = Runs::new(&row, 0, &xn, (bound.lo, bound.hi)).collect();
+        assert_eq!(runs, vec![(0..8, 0)]);
+        let (mut frac, mut out) = (vec![0.0; 10], vec![f64::INFINITY; 10]);
+        assert!(!follows_cells(
+            &row,
+            0,
+            &xn[..8],
+            (bound.lo, bound.hi),
+            &mut frac
+        ));
+        accumulate(&row, 0, &xn, &mut frac, |m| 0.25 * m as f64, &mut out);
+        let expected: Vec<f64> = xn
+            .iter()
+            .enumerate()
+            .map(|(m, &x)| 0.25 * m as f64 + row.interp(x))
+            .collect();
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&out), bits(&expected));
+        assert!(out[2].is_infinite() && out[8].is_infinite() && out[3].is_finite());
+        // Without the middle, the states follow their cells: one dense run.
+        let mut even = xn.clone();
+        even[4..=6].iter_mut().for_each(|x| *x -= 0.1);
+        assert!(follows_cells(
+            &row,
+            0,
+            &even[..8],
+            (bound.lo, bound.hi),
+            &mut frac
+        ));
+        let mut out = vec![f64::INFINITY; 10];
+        accumulate(&row, 0, &even, &mut frac, |_| 0.0, &mut out);
+        let expected: Vec<f64> = even.iter().map(|&x| row.interp(x)).collect();
+        assert_eq!(bits(&out), bits(&expected));
     }
 }
