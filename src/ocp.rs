@@ -270,6 +270,25 @@ impl SharedStage for WeightedSharedStage<'_> {
             self.costs[self.first_cost[c] + rank]
         })
     }
+
+    /// The set bits of the candidate's mask, lowest first, with the costs
+    /// stored in that order.
+    #[inline(always)]
+    fn for_each_offer(&self, c: usize, members: usize, mut f: impl FnMut(usize, f64)) {
+        let below = if members >= MAX_FAMILY {
+            u64::MAX
+        } else {
+            (1u64 << members) - 1
+        };
+        let mut bits = self.offered[c] & below;
+        let costs = &self.costs[self.first_cost[c]..];
+        let mut rank = 0;
+        while bits != 0 {
+            f(bits.trailing_zeros() as usize, costs[rank]);
+            rank += 1;
+            bits &= bits - 1;
+        }
+    }
 }
 
 impl Family for WeightedFamily {

@@ -220,15 +220,19 @@ fn min_over_shared_any<S: SharedStage>(stage: &S, points: &[f64], targets: &mut 
     let states = &points[lo..hi];
     let mut x_next = vec![0.0; states.len()];
     let mut frac = vec![0.0; states.len()];
+    let members = targets.iter().map(|t| t.member + 1).max().unwrap_or(0);
+    let mut target_of = vec![usize::MAX; members];
+    for (i, t) in targets.iter().enumerate() {
+        target_of[t.member] = i;
+    }
     let mut offers = Vec::with_capacity(targets.len());
     for c in 0..stage.num_candidates() {
         offers.clear();
-        offers.extend(
-            targets
-                .iter()
-                .enumerate()
-                .filter_map(|(i, t)| stage.cost(t.member, c).map(|g| (i, g))),
-        );
+        stage.for_each_offer(c, members, |m, g| {
+            if target_of[m] != usize::MAX {
+                offers.push((target_of[m], g));
+            }
+        });
         if offers.is_empty() {
             continue;
         }

@@ -143,4 +143,18 @@ pub trait SharedStage {
 
     /// Member `member`'s cost of candidate `c`, None if it does not offer it.
     fn cost(&self, member: usize, c: usize) -> Option<f64>;
+
+    /// Calls `f(m, g_m(c))` for every member m < `members` that offers
+    /// candidate `c`, in member order. The default asks
+    /// [`SharedStage::cost`] of each member; a stage that stores which
+    /// members offer a candidate overrides it (called once per stage and
+    /// candidate in the backward pass).
+    #[inline(always)]
+    fn for_each_offer(&self, c: usize, members: usize, mut f: impl FnMut(usize, f64)) {
+        for m in 0..members {
+            if let Some(g) = self.cost(m, c) {
+                f(m, g);
+            }
+        }
+    }
 }
