@@ -10,13 +10,6 @@ mod commands;
 use clap::Parser;
 use std::process::ExitCode;
 
-/// The allocator: the DP allocates and frees cost-to-go tables and
-/// staircases of megabytes per weight, which glibc's malloc maps and
-/// unmaps each time (page faults on every solve); mimalloc keeps and
-/// reuses them.
-#[global_allocator]
-static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
-
 /// Exit code of a command line clap refuses (sysexits' EX_USAGE).
 const USAGE_ERROR: u8 = 64;
 
