@@ -191,10 +191,9 @@ fn min_over_candidates_any<S: Stage>(
     let mut cost = vec![0.0; states.len()];
     let mut frac = vec![0.0; states.len()];
     for c in 0..stage.num_candidates() {
-        let f = &mut frac;
         match stage.transition_batch(c, states, &mut x_next, &mut cost) {
-            BatchCost::Uniform(g) => accumulate(next, first, &x_next, f, |_| g, out),
-            BatchCost::PerState => accumulate(next, first, &x_next, f, |m| cost[m], out),
+            BatchCost::Uniform(g) => accumulate(next, first, &x_next, &mut frac, |_| g, out),
+            BatchCost::PerState => accumulate(next, first, &x_next, &mut frac, |m| cost[m], out),
         }
     }
 }

@@ -235,7 +235,7 @@ fn interpolate_points(row: &Row, xn: &[f64], g: impl Fn(usize) -> f64, out: &mut
 /// min(o, v) for a running minimum `o` that is never NaN: a NaN `v` leaves
 /// `o`. As `f64::min` the vector loops compile it to a min and a plain
 /// store; the branch `if v < o { o = v }` compiled to a masked store, and
-/// the family path ran about 4 % slower with it (README "Scale"). The two
+/// the family path ran about 4 % slower with it (README "Performance"). The two
 /// differ only when `o` and `v` are zeros of opposite signs, equal values.
 #[inline(always)]
 fn keep_lower(o: f64, v: f64) -> f64 {
@@ -243,9 +243,9 @@ fn keep_lower(o: f64, v: f64) -> f64 {
 }
 
 /// Whether every next state in [lo, hi] lies in its cell base + m, with
-/// `frac` set to the fractions t_m = (x'_m − x_0)/Δx − (base + m) at which
-/// [`interpolate_run`] reads the cells (the same for every member of a
-/// family).
+/// `frac` set to the fractions t_m = (x'_m − x_lo)/Δx − (base + m) at
+/// which [`interpolate_run`] reads the cells (x_lo the first grid point, Δx
+/// the grid step; the same for every member of a family).
 #[inline(always)]
 fn follows_cells(
     row: &Row,
@@ -310,9 +310,10 @@ pub(super) struct Target<'a> {
 /// [`accumulate`] of one candidate for several members at once: the next
 /// states `xn` of the grid points `first..` are cut into runs of constant
 /// cell shift, and their fractions `frac` computed, once (against the union
-/// of the members' feasible intervals), and each member offering the candidate (`offers`: target index and its
-/// cost) interpolates its own row on its part of each run. Every value is
-/// that of the member's [`Row::interp`], as in its own solve.
+/// of the members' feasible intervals), and each member offering the
+/// candidate (`offers`: target index and its cost) interpolates its own row
+/// on its part of each run. Every value is that of the member's
+/// [`Row::interp`], as in its own solve.
 #[inline(always)]
 pub(super) fn accumulate_shared(
     targets: &mut [Target<'_>],
