@@ -10,6 +10,8 @@
 //!   produces;
 //! - [`reach`]: where a problem without a feasible solution fails, seen
 //!   forward from `x0` ([`Infeasibility`]);
+//! - `lanes`: vector loops in chunks without a scalar tail (also used by
+//!   the battery step of [`crate::ocp`]);
 //! - `row`: a cost-to-go row with its feasible interval ([`Boundary`]) and
 //!   its interpolation at a batch of next states;
 //! - `scan`: the best candidate at one state, for every convention;
@@ -63,6 +65,7 @@ pub mod family;
 pub mod forward;
 pub mod grid;
 mod kernel;
+pub(crate) mod lanes;
 pub mod problem;
 pub mod reach;
 mod row;

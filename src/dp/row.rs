@@ -2,6 +2,7 @@
 //! interpolation at a batch of next states (the backward pass's hot loop).
 
 use super::grid::{StateGrid, ON_POINT_TOL};
+use super::lanes::windows;
 
 /// The feasible interval of one stage and the cost-to-go on its ends.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -90,24 +91,11 @@ impl Row {
     /// adjusted row (a landing on a grid point, within [`ON_POINT_TOL`], takes its value).
     #[inline(always)]
     pub(super) fn interp(&self, x: f64) -> f64 {
-        let b = &self.bound;
-        let inside = x >= b.lo && x <= b.hi;
         let u = ((x - self.lo) * self.inv_step).max(0.0);
         let i = (u as usize).min(self.last);
         let t = (u - i as f64).min(1.0);
-        let (j0, j1) = (self.values[i], self.values[i + 1]);
-        let v = if t <= ON_POINT_TOL {
-            j0
-        } else if t >= 1.0 - ON_POINT_TOL {
-            j1
-        } else {
-            j0 + t * (j1 - j0)
-        };
-        if inside {
-            v
-        } else {
-            f64::INFINITY
-        }
+        let bounds = (self.bound.lo, self.bound.hi);
+        cell_value(bounds, x, t, self.values[i], self.values[i + 1])
     }
 }
 
@@ -233,10 +221,11 @@ fn interpolate_points(row: &Row, xn: &[f64], g: impl Fn(usize) -> f64, out: &mut
 }
 
 /// min(o, v) for a running minimum `o` that is never NaN: a NaN `v` leaves
-/// `o`. As `f64::min` the vector loops compile it to a min and a plain
-/// store; the branch `if v < o { o = v }` compiled to a masked store, and
-/// the family path ran about 4 % slower with it (README "Performance"). The two
-/// differ only when `o` and `v` are zeros of opposite signs, equal values.
+/// `o`. As `f64::min` the vector loops compile it to a min, a NaN fix-up
+/// and a plain store. The branch `if v < o { o = v }` and the select
+/// `if v < o { v } else { o }` both compile to a compare and a masked
+/// store, which ran slower (README "Performance"). They differ only when
+/// `o` and `v` are zeros of opposite signs, equal values.
 #[inline(always)]
 fn keep_lower(o: f64, v: f64) -> f64 {
     o.min(v)
@@ -245,7 +234,8 @@ fn keep_lower(o: f64, v: f64) -> f64 {
 /// Whether every next state in [lo, hi] lies in its cell base + m, with
 /// `frac` set to the fractions t_m = (x'_m − x_lo)/Δx − (base + m) at
 /// which [`interpolate_run`] reads the cells (x_lo the first grid point, Δx
-/// the grid step; the same for every member of a family).
+/// the grid step; the same for every member of a family). Over the
+/// [`windows`] of the run: a state done twice writes the same t_m.
 #[inline(always)]
 fn follows_cells(
     row: &Row,
@@ -255,17 +245,21 @@ fn follows_cells(
     frac: &mut [f64],
 ) -> bool {
     let mut bad = false;
-    for (m, (f, &x)) in frac.iter_mut().zip(xn).enumerate() {
-        let t = (x - row.lo) * row.inv_step - (base as f64 + m as f64);
-        *f = t;
-        bad |= (x >= b_lo && x <= b_hi) & !(0.0..=1.0).contains(&t);
+    for w in windows(xn.len()) {
+        let s = w.start;
+        for (m, (f, &x)) in frac[w.clone()].iter_mut().zip(&xn[w]).enumerate() {
+            let t = (x - row.lo) * row.inv_step - (base as f64 + (s + m) as f64);
+            *f = t;
+            bad |= (x >= b_lo && x <= b_hi) & !(0.0..=1.0).contains(&t);
+        }
     }
     !bad
 }
 
 /// out_m = min(out_m, g_m + Ĩ[J](x'_m)) for a run whose states inside the
 /// row's feasible interval lie in the cells base + m, at the fractions
-/// `frac` of [`follows_cells`].
+/// `frac` of [`follows_cells`]. Over the [`windows`] of the run: a state
+/// done twice meets its own value in the running minimum.
 #[inline(always)]
 fn interpolate_run(
     row: &Row,
@@ -275,22 +269,38 @@ fn interpolate_run(
     g: impl Fn(usize) -> f64,
     out: &mut [f64],
 ) {
-    let len = xn.len();
-    let (b_lo, b_hi) = (row.bound.lo, row.bound.hi);
-    let vals = &row.values[base..base + len + 1];
-    let frac = &frac[..len];
-    for m in 0..len {
-        let (x, t) = (xn[m], frac[m]);
-        let (j0, j1) = (vals[m], vals[m + 1]);
-        let v = if t <= ON_POINT_TOL {
-            j0
-        } else if t >= 1.0 - ON_POINT_TOL {
-            j1
-        } else {
-            j0 + t * (j1 - j0)
-        };
-        let inside = x >= b_lo && x <= b_hi;
-        out[m] = keep_lower(out[m], g(m) + if inside { v } else { f64::INFINITY });
+    let bounds = (row.bound.lo, row.bound.hi);
+    for w in windows(xn.len()) {
+        let (s, e) = (w.start, w.end);
+        // Zipped slices: an index j[m + 1] kept a bounds check, and with it
+        // the last chunk of every loop scalar.
+        let ends = row.values[base + s..base + e]
+            .iter()
+            .zip(&row.values[base + s + 1..base + e + 1]);
+        let states = xn[s..e].iter().zip(&frac[s..e]);
+        let outs = out[s..e].iter_mut().zip(states).zip(ends);
+        for (m, ((o, (&x, &t)), (&j0, &j1))) in outs.enumerate() {
+            *o = keep_lower(*o, g(s + m) + cell_value(bounds, x, t, j0, j1));
+        }
+    }
+}
+
+/// Ĩ[J](x') at the fraction t of the cell with end values j0, j1: +∞
+/// outside [lo, hi], an end value within [`ON_POINT_TOL`] of a grid point,
+/// else j0 + t·(j1 − j0). [`Row::interp`] and the run loops share it.
+#[inline(always)]
+fn cell_value((lo, hi): (f64, f64), x: f64, t: f64, j0: f64, j1: f64) -> f64 {
+    let v = if t <= ON_POINT_TOL {
+        j0
+    } else if t >= 1.0 - ON_POINT_TOL {
+        j1
+    } else {
+        j0 + t * (j1 - j0)
+    };
+    if x >= lo && x <= hi {
+        v
+    } else {
+        f64::INFINITY
     }
 }
 

@@ -10,6 +10,7 @@
 //! battery; tested).
 
 use crate::components::Battery;
+use crate::dp::lanes::windows;
 
 /// Battery constants of the transition.
 #[derive(Clone, Copy, Debug)]
@@ -67,11 +68,14 @@ impl BatteryStep {
         }
     }
 
-    /// [`BatteryStep::next_or_nan`] of one power at a batch of SoCs.
+    /// [`BatteryStep::next_or_nan`] of one power at a batch of SoCs, over
+    /// their [`windows`] (a SoC done twice gives the same SoC').
     #[inline(always)]
     pub(super) fn next_batch(&self, p: f64, states: &[f64], next: &mut [f64]) {
-        for (&x, n) in states.iter().zip(next.iter_mut()) {
-            *n = self.next_or_nan(p, x);
+        for w in windows(states.len().min(next.len())) {
+            for (&x, n) in states[w.clone()].iter().zip(&mut next[w]) {
+                *n = self.next_or_nan(p, x);
+            }
         }
     }
 }
