@@ -196,12 +196,16 @@ impl WeightedFamily {
             .iter()
             .map(|&w| WeightedProblem::new(set, battery, dt, w))
             .collect();
+        // One cost per member and kept candidate; the union has at most as
+        // many candidates, and at most those of the set.
+        let own: usize = members.iter().map(|p| p.p_batt.len()).sum();
+        let union = own.min(set.len());
         let mut family = WeightedFamily {
             offsets: vec![0],
-            p_batt: Vec::new(),
-            offered: Vec::new(),
-            first_cost: Vec::new(),
-            costs: Vec::new(),
+            p_batt: Vec::with_capacity(union),
+            offered: Vec::with_capacity(union),
+            first_cost: Vec::with_capacity(union),
+            costs: Vec::with_capacity(own),
             step: BatteryStep::new(battery, dt),
             members: Vec::new(),
         };
