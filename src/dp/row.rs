@@ -116,7 +116,7 @@ pub(super) fn accumulate(
         let t = &mut frac[r.clone()];
         let g = |m: usize| g(r.start + m);
         if follows_cells(row, base, xs, bounds, t) {
-            interpolate_run(row, base, xs, t, g, o);
+            interpolate_run::<true>(row, base, xs, t, g, o);
         } else {
             interpolate_points(row, xs, g, o);
         }
@@ -234,8 +234,9 @@ fn keep_lower(o: f64, v: f64) -> f64 {
 /// Whether every next state in [lo, hi] lies in its cell base + m, with
 /// `frac` set to the fractions t_m = (x'_m − x_lo)/Δx − (base + m) at
 /// which [`interpolate_run`] reads the cells (x_lo the first grid point, Δx
-/// the grid step; the same for every member of a family). Over the
-/// [`windows`] of the run: a state done twice writes the same t_m.
+/// the grid step; the same for every member of a family), and to NaN for
+/// the states outside [lo, hi] (and the infeasible ones, x'_m NaN). Over
+/// the [`windows`] of the run: a state done twice writes the same t_m.
 #[inline(always)]
 fn follows_cells(
     row: &Row,
@@ -249,8 +250,9 @@ fn follows_cells(
         let s = w.start;
         for (m, (f, &x)) in frac[w.clone()].iter_mut().zip(&xn[w]).enumerate() {
             let t = (x - row.lo) * row.inv_step - (base as f64 + (s + m) as f64);
-            *f = t;
-            bad |= (x >= b_lo && x <= b_hi) & !(0.0..=1.0).contains(&t);
+            let inside = x >= b_lo && x <= b_hi;
+            *f = if inside { t } else { f64::NAN };
+            bad |= inside & !(0.0..=1.0).contains(&t);
         }
     }
     !bad
@@ -260,8 +262,14 @@ fn follows_cells(
 /// row's feasible interval lie in the cells base + m, at the fractions
 /// `frac` of [`follows_cells`]. Over the [`windows`] of the run: a state
 /// done twice meets its own value in the running minimum.
+///
+/// `MARKED`: `frac` was computed against the row's own feasible interval,
+/// so its NaN marks exactly the states outside it. Their values are NaN,
+/// which the running minimum passes over as it does +∞, and the loop reads
+/// neither x'_m nor the interval. Else each state is tested against the
+/// row's interval ([`cell_value`]).
 #[inline(always)]
-fn interpolate_run(
+fn interpolate_run<const MARKED: bool>(
     row: &Row,
     base: usize,
     xn: &[f64],
@@ -280,27 +288,38 @@ fn interpolate_run(
         let states = xn[s..e].iter().zip(&frac[s..e]);
         let outs = out[s..e].iter_mut().zip(states).zip(ends);
         for (m, ((o, (&x, &t)), (&j0, &j1))) in outs.enumerate() {
-            *o = keep_lower(*o, g(s + m) + cell_value(bounds, x, t, j0, j1));
+            let v = if MARKED {
+                lerp(t, j0, j1)
+            } else {
+                cell_value(bounds, x, t, j0, j1)
+            };
+            *o = keep_lower(*o, g(s + m) + v);
         }
     }
 }
 
 /// Ĩ[J](x') at the fraction t of the cell with end values j0, j1: +∞
-/// outside [lo, hi], an end value within [`ON_POINT_TOL`] of a grid point,
-/// else j0 + t·(j1 − j0). [`Row::interp`] and the run loops share it.
+/// outside [lo, hi], else [`lerp`]. [`Row::interp`] and the run loops share it.
 #[inline(always)]
 fn cell_value((lo, hi): (f64, f64), x: f64, t: f64, j0: f64, j1: f64) -> f64 {
-    let v = if t <= ON_POINT_TOL {
+    if x >= lo && x <= hi {
+        lerp(t, j0, j1)
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// The value at the fraction t of a cell with end values j0, j1: an end
+/// value within [`ON_POINT_TOL`] of it, else j0 + t·(j1 − j0); NaN for a
+/// NaN t.
+#[inline(always)]
+fn lerp(t: f64, j0: f64, j1: f64) -> f64 {
+    if t <= ON_POINT_TOL {
         j0
     } else if t >= 1.0 - ON_POINT_TOL {
         j1
     } else {
         j0 + t * (j1 - j0)
-    };
-    if x >= lo && x <= hi {
-        v
-    } else {
-        f64::INFINITY
     }
 }
 
@@ -353,8 +372,14 @@ pub(super) fn accumulate_shared(
             }
             let (xs, out) = (&xn[a..b], &mut t.out[a - from..b - from]);
             if dense {
-                let ts = &frac[a..b];
-                interpolate_run(t.next, base + (a - run.start), xs, ts, |_| g, out);
+                let (ts, cell) = (&frac[a..b], base + (a - run.start));
+                // The fractions mark the states outside the union of the
+                // intervals: the member's own, when it is that union.
+                if (t.next.bound.lo, t.next.bound.hi) == bounds {
+                    interpolate_run::<true>(t.next, cell, xs, ts, |_| g, out);
+                } else {
+                    interpolate_run::<false>(t.next, cell, xs, ts, |_| g, out);
+                }
             } else {
                 interpolate_points(t.next, xs, |_| g, out);
             }
