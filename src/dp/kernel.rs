@@ -399,6 +399,27 @@ mod tests {
             outs.map(|o| bits(&o))
         };
         let portable = run(&|s, p, t| min_over_shared_any(s, p, t));
+        // Each member against Ĩ[J] of its own row: the members' intervals
+        // differ, so the even candidates (offered by both) test each state
+        // against the member's interval, and the odd ones (the second
+        // member's only) read the fractions marked against it.
+        for (m, (first, len)) in [(5, 90), (20, 70)].into_iter().enumerate() {
+            let expected: Vec<u64> = grid.points()[first..first + len]
+                .iter()
+                .map(|&x| {
+                    (0..SharedStage::num_candidates(&stage))
+                        .filter_map(|c| {
+                            let g = stage.cost(m, c)?;
+                            let t = stage.transition(c, x)?;
+                            Some(g + rows[m].interp(t.next_state))
+                        })
+                        .filter(|v| !v.is_nan())
+                        .fold(f64::INFINITY, f64::min)
+                        .to_bits()
+                })
+                .collect();
+            assert_eq!(portable[m], expected, "member {m} against its row");
+        }
         assert!(portable
             .iter()
             .flatten()
