@@ -266,13 +266,22 @@ mod tests {
         }
     }
 
-    fn reference(stage: &Curved, row: &Row, states: &[f64]) -> Vec<f64> {
+    /// min_c [g(c, f(x, c)) + Ĩ[J](f(x, c))] by [`Row::interp`] at each
+    /// state, over the candidates feasible at x for which `cost` gives a g.
+    fn reference(
+        stage: &Curved,
+        row: &Row,
+        states: &[f64],
+        cost: impl Fn(usize, &Transition) -> Option<f64>,
+    ) -> Vec<f64> {
         states
             .iter()
             .map(|&x| {
                 (0..Stage::num_candidates(stage))
-                    .filter_map(|c| stage.transition(c, x))
-                    .map(|t| t.cost + row.interp(t.next_state))
+                    .filter_map(|c| {
+                        let t = stage.transition(c, x)?;
+                        Some(cost(c, &t)? + row.interp(t.next_state))
+                    })
                     .filter(|v| !v.is_nan())
                     .fold(f64::INFINITY, f64::min)
             })
@@ -298,7 +307,7 @@ mod tests {
             pull: (0..60).map(|i| -0.8 + 0.06 * i as f64).collect(),
         };
         let (first, states) = (2, &grid.points()[2..]);
-        let expected = reference(&stage, &row, states);
+        let expected = reference(&stage, &row, states, |_, t| Some(t.cost));
         assert!(expected.iter().any(|v| v.is_finite()));
         assert!(expected.iter().any(|v| v.is_infinite()));
         let mut out = vec![0.0; states.len()];
@@ -404,21 +413,9 @@ mod tests {
         // against the member's interval, and the odd ones (the second
         // member's only) read the fractions marked against it.
         for (m, (first, len)) in [(5, 90), (20, 70)].into_iter().enumerate() {
-            let expected: Vec<u64> = grid.points()[first..first + len]
-                .iter()
-                .map(|&x| {
-                    (0..SharedStage::num_candidates(&stage))
-                        .filter_map(|c| {
-                            let g = stage.cost(m, c)?;
-                            let t = stage.transition(c, x)?;
-                            Some(g + rows[m].interp(t.next_state))
-                        })
-                        .filter(|v| !v.is_nan())
-                        .fold(f64::INFINITY, f64::min)
-                        .to_bits()
-                })
-                .collect();
-            assert_eq!(portable[m], expected, "member {m} against its row");
+            let states = &grid.points()[first..first + len];
+            let expected = reference(&stage, &rows[m], states, |c, _| stage.cost(m, c));
+            assert_eq!(portable[m], bits(&expected), "member {m} against its row");
         }
         assert!(portable
             .iter()

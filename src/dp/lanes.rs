@@ -19,7 +19,7 @@ use std::ops::Range;
 
 /// The f64 lanes of the widest vector unit (AVX-512: 8 × 64 bits); a
 /// multiple of every narrower one.
-pub(crate) const LANES: usize = 8;
+const LANES: usize = 8;
 
 /// The windows that cover 0..n: 0..n − n mod 8, then n − 8..n if
 /// elements are left (n < [`LANES`]: 0..n). The caller runs the same loop
