@@ -16,18 +16,26 @@
 //! step of a candidate does not depend on λ_N, so the backward pass computes
 //! it once for all of them ([`dp::family`]); each weight's result is
 //! bit-identical to its own solve.
+//!
+//! Each thread keeps the problems of its last solve and rebuilds the next
+//! ones in their buffers (`reuse`), and the DP core does the same with the
+//! cost-to-go tables: a thread holds on to the memory of the largest family
+//! it solved until it ends. A result never depends on what its thread
+//! solved before (tested).
 
 use crate::components::Battery;
-use crate::dp::{
-    self, BatchCost, Family, Problem, SharedStage, StateGrid, Termination, Transition,
-};
+use crate::dp::{self, BatchCost, Family, Problem, StateGrid, Termination, Transition};
 use crate::vehicle::candidates::CandidateSet;
 use serde::{Deserialize, Serialize};
 
 mod battery_step;
 mod error;
+mod family;
+mod reuse;
 
 use battery_step::BatteryStep;
+use family::{with_family, MAX_FAMILY};
+use reuse::{lend, Slot};
 
 pub use error::{Infeasible, OcpError};
 
@@ -140,178 +148,50 @@ impl WeightedProblem {
     /// Builds the staircase of candidates for weight `lambda_n` (the set's
     /// stages are sorted by P_b).
     pub fn new(set: &CandidateSet, battery: &Battery, dt: f64, lambda_n: f64) -> Self {
-        let mut prob = Self {
+        let mut prob = Self::empty(battery, dt);
+        prob.rebuild(set, battery, dt, lambda_n);
+        prob
+    }
+
+    /// No stage yet (buffers for [`WeightedProblem::rebuild`]).
+    fn empty(battery: &Battery, dt: f64) -> Self {
+        Self {
             offsets: vec![0],
             p_batt: Vec::new(),
             cost: Vec::new(),
             source: Vec::new(),
             step: BatteryStep::new(battery, dt),
-        };
+        }
+    }
+
+    /// [`WeightedProblem::new`] in the buffers of `self`: a staircase keeps
+    /// candidate i of a stage when
+    /// (ṁ_H2,i + λ_N·ṁ_NOx,i)·Δt < that of every candidate before it.
+    fn rebuild(&mut self, set: &CandidateSet, battery: &Battery, dt: f64, lambda_n: f64) {
+        self.step = BatteryStep::new(battery, dt);
+        self.p_batt.clear();
+        self.cost.clear();
+        self.source.clear();
+        self.offsets.clear();
+        self.offsets.push(0);
         for k in 0..set.num_stages() {
             let mut best = f64::INFINITY;
             for i in set.range(k) {
                 let c = (set.h2_gps[i] + lambda_n * set.nox_gps[i]) * dt;
                 if c < best {
                     best = c;
-                    prob.p_batt.push(set.p_batt_w[i]);
-                    prob.cost.push(c);
-                    prob.source.push(i as u32);
+                    self.p_batt.push(set.p_batt_w[i]);
+                    self.cost.push(c);
+                    self.source.push(i as u32);
                 }
             }
-            prob.offsets.push(prob.p_batt.len());
+            self.offsets.push(self.p_batt.len());
         }
-        prob
     }
 
     /// Candidate-set index of kept candidate `c` of stage `k`.
     pub fn source(&self, k: usize, c: usize) -> usize {
         self.source[self.offsets[k] + c] as usize
-    }
-}
-
-/// Most weights in one [`WeightedFamily`] (one bit each in a mask).
-const MAX_FAMILY: usize = 64;
-
-/// The problems of several NOx weights (at most 64) as one [`Family`]: per
-/// stage the union of the weights' staircases (sorted by P_b), which weights
-/// offer each union candidate, and their costs.
-struct WeightedFamily {
-    members: Vec<WeightedProblem>,
-    offsets: Vec<usize>,
-    p_batt: Vec<f64>,
-    /// Bit m set: member m offers the union candidate.
-    offered: Vec<u64>,
-    /// Where the union candidate's costs start in `costs` (one per member
-    /// offering it, in member order).
-    first_cost: Vec<usize>,
-    costs: Vec<f64>,
-    step: BatteryStep,
-}
-
-impl WeightedFamily {
-    /// The staircases of `weights` (at most [`MAX_FAMILY`]) and their union.
-    fn new(set: &CandidateSet, battery: &Battery, dt: f64, weights: &[f64]) -> Self {
-        debug_assert!(weights.len() <= MAX_FAMILY);
-        let members: Vec<WeightedProblem> = weights
-            .iter()
-            .map(|&w| WeightedProblem::new(set, battery, dt, w))
-            .collect();
-        // One cost per member and kept candidate; the union has at most as
-        // many candidates, and at most those of the set.
-        let own: usize = members.iter().map(|p| p.p_batt.len()).sum();
-        let union = own.min(set.len());
-        let mut family = WeightedFamily {
-            offsets: vec![0],
-            p_batt: Vec::with_capacity(union),
-            offered: Vec::with_capacity(union),
-            first_cost: Vec::with_capacity(union),
-            costs: Vec::with_capacity(own),
-            step: BatteryStep::new(battery, dt),
-            members: Vec::new(),
-        };
-        // mask[i − first] = the members offering set candidate i of the stage.
-        let mut mask: Vec<u64> = Vec::new();
-        let mut cursor = vec![0usize; members.len()];
-        for k in 0..set.num_stages() {
-            let range = set.range(k);
-            mask.clear();
-            mask.resize(range.len(), 0);
-            for (m, p) in members.iter().enumerate() {
-                for &src in &p.source[p.offsets[k]..p.offsets[k + 1]] {
-                    mask[src as usize - range.start] |= 1 << m;
-                }
-                cursor[m] = p.offsets[k];
-            }
-            for (i, &bits) in range.zip(&mask) {
-                if bits == 0 {
-                    continue;
-                }
-                family.p_batt.push(set.p_batt_w[i]);
-                family.offered.push(bits);
-                family.first_cost.push(family.costs.len());
-                for (m, p) in members.iter().enumerate() {
-                    if bits & (1 << m) != 0 {
-                        family.costs.push(p.cost[cursor[m]]);
-                        cursor[m] += 1;
-                    }
-                }
-            }
-            family.offsets.push(family.p_batt.len());
-        }
-        family.members = members;
-        family
-    }
-}
-
-/// One stage of a [`WeightedFamily`].
-struct WeightedSharedStage<'a> {
-    p_batt: &'a [f64],
-    offered: &'a [u64],
-    first_cost: &'a [usize],
-    costs: &'a [f64],
-    step: BatteryStep,
-}
-
-impl SharedStage for WeightedSharedStage<'_> {
-    #[inline(always)]
-    fn num_candidates(&self) -> usize {
-        self.p_batt.len()
-    }
-
-    #[inline(always)]
-    fn next_batch(&self, c: usize, states: &[f64], next: &mut [f64]) {
-        self.step.next_batch(self.p_batt[c], states, next);
-    }
-
-    /// The member's cost is the one after those of the lower members
-    /// offering the candidate.
-    #[inline(always)]
-    fn cost(&self, member: usize, c: usize) -> Option<f64> {
-        let bits = self.offered[c];
-        let bit = 1u64 << member;
-        (bits & bit != 0).then(|| {
-            let rank = (bits & (bit - 1)).count_ones() as usize;
-            self.costs[self.first_cost[c] + rank]
-        })
-    }
-
-    /// The set bits of the candidate's mask, lowest first, with the costs
-    /// stored in that order.
-    #[inline(always)]
-    fn for_each_offer(&self, c: usize, members: usize, mut f: impl FnMut(usize, f64)) {
-        let below = if members >= MAX_FAMILY {
-            u64::MAX
-        } else {
-            (1u64 << members) - 1
-        };
-        let mut bits = self.offered[c] & below;
-        let costs = &self.costs[self.first_cost[c]..];
-        let mut rank = 0;
-        while bits != 0 {
-            f(bits.trailing_zeros() as usize, costs[rank]);
-            rank += 1;
-            bits &= bits - 1;
-        }
-    }
-}
-
-impl Family for WeightedFamily {
-    type Member = WeightedProblem;
-    type Shared<'a> = WeightedSharedStage<'a>;
-
-    fn members(&self) -> &[WeightedProblem] {
-        &self.members
-    }
-
-    fn shared(&self, k: usize) -> WeightedSharedStage<'_> {
-        let r = self.offsets[k]..self.offsets[k + 1];
-        WeightedSharedStage {
-            p_batt: &self.p_batt[r.clone()],
-            offered: &self.offered[r.clone()],
-            first_cost: &self.first_cost[r],
-            costs: &self.costs,
-            step: self.step,
-        }
     }
 }
 
@@ -358,6 +238,12 @@ pub fn soc_grid(b: &Battery, settings: &DpSettings) -> Result<StateGrid, dp::DpE
     StateGrid::linspace(lo, hi, (below + above) as usize + 1)
 }
 
+thread_local! {
+    /// The last single-weight problem this thread solved, whose buffers the
+    /// next one reuses.
+    static PROBLEM: Slot<WeightedProblem> = const { Slot::new() };
+}
+
 /// Solves for one weight and re-simulates the optimal controls.
 pub fn solve_weight(
     set: &CandidateSet,
@@ -366,15 +252,21 @@ pub fn solve_weight(
     settings: &DpSettings,
     lambda_n: f64,
 ) -> Result<OperatingPoint, OcpError> {
-    let problem = WeightedProblem::new(set, battery, dt, lambda_n);
     let grid = soc_grid(battery, settings)?;
-    let sol = dp::solve_with_final_window(
-        &problem,
-        &grid,
-        final_window(battery, settings),
-        battery.soc_target,
-    )?;
-    operating_point(&problem, set, battery, dt, settings, &sol, lambda_n)
+    lend(
+        &PROBLEM,
+        || WeightedProblem::empty(battery, dt),
+        |problem| problem.rebuild(set, battery, dt, lambda_n),
+        |problem| {
+            let sol = dp::solve_with_final_window(
+                problem,
+                &grid,
+                final_window(battery, settings),
+                battery.soc_target,
+            )?;
+            operating_point(problem, set, battery, dt, settings, &sol, lambda_n)
+        },
+    )
 }
 
 /// The final-SoC window [SoC_target, SoC_target + δ].
@@ -403,14 +295,16 @@ pub fn solve_weights(
     let window = final_window(battery, settings);
     let mut points = Vec::with_capacity(weights.len());
     for group in weights.chunks(MAX_FAMILY) {
-        let family = WeightedFamily::new(set, battery, dt, group);
-        let solutions =
-            dp::solve_family_with_final_window(&family, &grid, window, battery.soc_target)?;
-        for ((problem, sol), &w) in family.members().iter().zip(&solutions).zip(group) {
-            points.push(operating_point(
-                problem, set, battery, dt, settings, sol, w,
-            )?);
-        }
+        with_family(set, battery, dt, group, |family| {
+            let solutions =
+                dp::solve_family_with_final_window(family, &grid, window, battery.soc_target)?;
+            for ((problem, sol), &w) in family.members().iter().zip(&solutions).zip(group) {
+                points.push(operating_point(
+                    problem, set, battery, dt, settings, sol, w,
+                )?);
+            }
+            Ok::<(), OcpError>(())
+        })?;
     }
     Ok(points)
 }

@@ -226,6 +226,39 @@ fn weights_solved_together_equal_weights_solved_alone() {
     }
 }
 
+/// A thread reuses the buffers of its last solve: a solve after a longer
+/// mission with more weights (other stages, staircases and table sizes)
+/// must give the bits of the same solve on a thread that solved nothing.
+#[test]
+fn a_solve_does_not_depend_on_what_its_thread_solved_before() {
+    let p = VehicleParams::default();
+    let s = Settings::standard();
+    let weights = [0.2, 5.0, 80.0];
+    let solve = |earlier: bool| {
+        let (p, s) = (p.clone(), s.clone());
+        std::thread::spawn(move || {
+            if earlier {
+                let long = standard("wltc_class3b");
+                let set = candidates(&p, &long, Arch::Series, &s.candidates).unwrap();
+                let many = [0.0, 0.1, 1.0, 3.0, 10.0, 30.0, 100.0, 1e3, 1e4];
+                solve_weights(&set, &p.battery, long.dt_s, &s.dp, &many).unwrap();
+                solve_weight(&set, &p.battery, long.dt_s, &s.dp, 2.0).unwrap();
+            }
+            let m = short_wltc();
+            let set = candidates(&p, &m, Arch::Mixed, &s.candidates).unwrap();
+            let mut points = solve_weights(&set, &p.battery, m.dt_s, &s.dp, &weights).unwrap();
+            points.push(solve_weight(&set, &p.battery, m.dt_s, &s.dp, 1.0).unwrap());
+            points
+                .iter()
+                .map(|q| (q.choices.clone(), q.j0_g.to_bits(), q.final_soc.to_bits()))
+                .collect::<Vec<_>>()
+        })
+        .join()
+        .unwrap()
+    };
+    assert_eq!(solve(true), solve(false));
+}
+
 /// The H2 saving at NOx₀ of the parallel, series and mixed vehicle on WLTC
 /// under `convention`.
 fn wltc_equal_nox_savings(convention: Convention) -> [f64; 3] {

@@ -26,6 +26,7 @@ use super::grid::{StateGrid, ON_POINT_TOL};
 use super::kernel::min_over_candidates;
 use super::problem::{Problem, Stage, Transition};
 use super::reach;
+use super::reuse;
 use super::row::{Boundary, Row};
 use super::scan::best_in_row;
 use super::solver::Solution;
@@ -124,14 +125,15 @@ fn bisect_down(mut a: f64, mut b: f64, ok: impl Fn(f64) -> bool) -> f64 {
 }
 
 /// Cost-to-go rows (terminal row set) and feasible intervals (terminal one
-/// set) of a solve with the final-state window [a, b], before the backward pass.
+/// set) of a solve with the final-state window [a, b], before the backward
+/// pass; the rows in memory of this thread's earlier solves ([`reuse`]).
 pub(super) fn terminal_tables(
     grid: &StateGrid,
     n_stages: usize,
     window: (f64, f64),
 ) -> (Vec<f64>, Vec<Boundary>) {
     let n = grid.len();
-    let mut values = vec![f64::INFINITY; (n_stages + 1) * n];
+    let mut values = reuse::take_filled((n_stages + 1) * n, f64::INFINITY);
     let mut bounds = vec![Boundary::EMPTY; n_stages + 1];
     bounds[n_stages] = Boundary {
         lo: window.0,
@@ -226,7 +228,9 @@ pub fn solve_with_final_window<P: Problem>(
 ) -> Result<Solution, DpError> {
     check_window_inputs(grid, window, x0)?;
     let (values, bounds, evaluated) = backward(problem, grid, window);
-    Ok(finish(problem, grid, &values, &bounds, x0, evaluated))
+    let solution = finish(problem, grid, &values, &bounds, x0, evaluated);
+    reuse::give_back(values);
+    Ok(solution)
 }
 
 /// Refuses an initial state outside the grid and a window that is not a

@@ -23,6 +23,7 @@ use super::error::DpError;
 use super::grid::StateGrid;
 use super::kernel::{min_over_shared, Target};
 use super::problem::{Problem, SharedStage, Stage};
+use super::reuse;
 use super::row::Boundary;
 use super::solver::Solution;
 
@@ -74,7 +75,11 @@ pub fn solve_family_with_final_window<F: Family>(
     Ok(members
         .iter()
         .zip(tables)
-        .map(|(p, t)| finish(p, grid, &t.values, &t.bounds, x0, t.evaluated))
+        .map(|(p, t)| {
+            let solution = finish(p, grid, &t.values, &t.bounds, x0, t.evaluated);
+            reuse::give_back(t.values);
+            solution
+        })
         .collect())
 }
 

@@ -1,0 +1,207 @@
+//! Several NOx weights as one [`Family`] of the DP core, built in buffers
+//! each thread keeps from one family to the next.
+//!
+//! Per stage the family holds the union of its weights' staircases (sorted
+//! by P_b), which weights offer each union candidate, and their costs. The
+//! next SoC of a union candidate is computed once for every weight offering
+//! it ([`crate::dp::family`]).
+
+use super::battery_step::BatteryStep;
+use super::reuse::{lend, Slot};
+use super::WeightedProblem;
+use crate::components::Battery;
+use crate::dp::{Family, SharedStage};
+use crate::vehicle::candidates::CandidateSet;
+
+/// Most weights in one [`WeightedFamily`] (one bit each in a mask).
+pub(super) const MAX_FAMILY: usize = 64;
+
+/// The problems of several NOx weights (at most [`MAX_FAMILY`]) and the
+/// union of their staircases.
+pub(super) struct WeightedFamily {
+    members: Vec<WeightedProblem>,
+    offsets: Vec<usize>,
+    p_batt: Vec<f64>,
+    /// Bit m set: member m offers the union candidate.
+    offered: Vec<u64>,
+    /// Where the union candidate's costs start in `costs` (one per member
+    /// offering it, in member order).
+    first_cost: Vec<usize>,
+    costs: Vec<f64>,
+    /// mask[i − first] = the members offering set candidate i of a stage.
+    mask: Vec<u64>,
+    /// Per member, its next kept candidate of the stage being built.
+    cursor: Vec<usize>,
+    step: BatteryStep,
+}
+
+thread_local! {
+    /// The last family this thread solved, whose buffers the next one reuses.
+    static FAMILY: Slot<WeightedFamily> = const { Slot::new() };
+}
+
+/// `solve(family)` for the family of `weights` (at most [`MAX_FAMILY`]),
+/// built in the buffers of the last family this thread solved.
+pub(super) fn with_family<R>(
+    set: &CandidateSet,
+    battery: &Battery,
+    dt: f64,
+    weights: &[f64],
+    solve: impl FnOnce(&WeightedFamily) -> R,
+) -> R {
+    lend(
+        &FAMILY,
+        || WeightedFamily::empty(battery, dt),
+        |family| family.rebuild(set, battery, dt, weights),
+        solve,
+    )
+}
+
+impl WeightedFamily {
+    fn empty(battery: &Battery, dt: f64) -> Self {
+        WeightedFamily {
+            members: Vec::new(),
+            offsets: Vec::new(),
+            p_batt: Vec::new(),
+            offered: Vec::new(),
+            first_cost: Vec::new(),
+            costs: Vec::new(),
+            mask: Vec::new(),
+            cursor: Vec::new(),
+            step: BatteryStep::new(battery, dt),
+        }
+    }
+
+    /// The staircases of `weights` and their union, in the buffers of `self`.
+    fn rebuild(&mut self, set: &CandidateSet, battery: &Battery, dt: f64, weights: &[f64]) {
+        debug_assert!(weights.len() <= MAX_FAMILY);
+        self.step = BatteryStep::new(battery, dt);
+        self.members.truncate(weights.len());
+        for (p, &w) in self.members.iter_mut().zip(weights) {
+            p.rebuild(set, battery, dt, w);
+        }
+        for &w in &weights[self.members.len()..] {
+            self.members.push(WeightedProblem::new(set, battery, dt, w));
+        }
+        self.offsets.clear();
+        self.offsets.push(0);
+        self.p_batt.clear();
+        self.offered.clear();
+        self.first_cost.clear();
+        self.costs.clear();
+        // One cost per member and kept candidate; the union has at most as
+        // many candidates, and at most those of the set.
+        let own: usize = self.members.iter().map(|p| p.p_batt.len()).sum();
+        let union = own.min(set.len());
+        self.p_batt.reserve(union);
+        self.offered.reserve(union);
+        self.first_cost.reserve(union);
+        self.costs.reserve(own);
+        for k in 0..set.num_stages() {
+            self.push_union(set, k);
+        }
+    }
+
+    /// The union candidates of stage `k`, in the order of the set.
+    fn push_union(&mut self, set: &CandidateSet, k: usize) {
+        let range = set.range(k);
+        self.mask.clear();
+        self.mask.resize(range.len(), 0);
+        for (m, p) in self.members.iter().enumerate() {
+            for &src in &p.source[p.offsets[k]..p.offsets[k + 1]] {
+                self.mask[src as usize - range.start] |= 1 << m;
+            }
+        }
+        self.cursor.clear();
+        self.cursor
+            .extend(self.members.iter().map(|p| p.offsets[k]));
+        for (i, &bits) in range.zip(&self.mask) {
+            if bits == 0 {
+                continue;
+            }
+            self.p_batt.push(set.p_batt_w[i]);
+            self.offered.push(bits);
+            self.first_cost.push(self.costs.len());
+            let mut rest = bits;
+            while rest != 0 {
+                let m = rest.trailing_zeros() as usize;
+                self.costs.push(self.members[m].cost[self.cursor[m]]);
+                self.cursor[m] += 1;
+                rest &= rest - 1;
+            }
+        }
+        self.offsets.push(self.p_batt.len());
+    }
+}
+
+/// One stage of a [`WeightedFamily`].
+pub(super) struct WeightedSharedStage<'a> {
+    p_batt: &'a [f64],
+    offered: &'a [u64],
+    first_cost: &'a [usize],
+    costs: &'a [f64],
+    step: BatteryStep,
+}
+
+impl SharedStage for WeightedSharedStage<'_> {
+    #[inline(always)]
+    fn num_candidates(&self) -> usize {
+        self.p_batt.len()
+    }
+
+    #[inline(always)]
+    fn next_batch(&self, c: usize, states: &[f64], next: &mut [f64]) {
+        self.step.next_batch(self.p_batt[c], states, next);
+    }
+
+    /// The member's cost is the one after those of the lower members
+    /// offering the candidate.
+    #[inline(always)]
+    fn cost(&self, member: usize, c: usize) -> Option<f64> {
+        let bits = self.offered[c];
+        let bit = 1u64 << member;
+        (bits & bit != 0).then(|| {
+            let rank = (bits & (bit - 1)).count_ones() as usize;
+            self.costs[self.first_cost[c] + rank]
+        })
+    }
+
+    /// The set bits of the candidate's mask, lowest first, with the costs
+    /// stored in that order.
+    #[inline(always)]
+    fn for_each_offer(&self, c: usize, members: usize, mut f: impl FnMut(usize, f64)) {
+        let below = if members >= MAX_FAMILY {
+            u64::MAX
+        } else {
+            (1u64 << members) - 1
+        };
+        let mut bits = self.offered[c] & below;
+        let costs = &self.costs[self.first_cost[c]..];
+        let mut rank = 0;
+        while bits != 0 {
+            f(bits.trailing_zeros() as usize, costs[rank]);
+            rank += 1;
+            bits &= bits - 1;
+        }
+    }
+}
+
+impl Family for WeightedFamily {
+    type Member = WeightedProblem;
+    type Shared<'a> = WeightedSharedStage<'a>;
+
+    fn members(&self) -> &[WeightedProblem] {
+        &self.members
+    }
+
+    fn shared(&self, k: usize) -> WeightedSharedStage<'_> {
+        let r = self.offsets[k]..self.offsets[k + 1];
+        WeightedSharedStage {
+            p_batt: &self.p_batt[r.clone()],
+            offered: &self.offered[r.clone()],
+            first_cost: &self.first_cost[r],
+            costs: &self.costs,
+            step: self.step,
+        }
+    }
+}
