@@ -164,29 +164,54 @@ impl WeightedProblem {
         }
     }
 
-    /// [`WeightedProblem::new`] in the buffers of `self`: a staircase keeps
-    /// candidate i of a stage when
-    /// (ṁ_H2,i + λ_N·ṁ_NOx,i)·Δt < that of every candidate before it.
+    /// [`WeightedProblem::new`] in the buffers of `self`.
     fn rebuild(&mut self, set: &CandidateSet, battery: &Battery, dt: f64, lambda_n: f64) {
+        self.clear(battery, dt);
+        for k in 0..set.num_stages() {
+            let mut best = f64::INFINITY;
+            for i in set.range(k) {
+                self.offer(set, i, lambda_n, dt, &mut best);
+            }
+            self.end_stage();
+        }
+    }
+
+    /// No stage, in the buffers of `self`.
+    fn clear(&mut self, battery: &Battery, dt: f64) {
         self.step = BatteryStep::new(battery, dt);
         self.p_batt.clear();
         self.cost.clear();
         self.source.clear();
         self.offsets.clear();
         self.offsets.push(0);
-        for k in 0..set.num_stages() {
-            let mut best = f64::INFINITY;
-            for i in set.range(k) {
-                let c = (set.h2_gps[i] + lambda_n * set.nox_gps[i]) * dt;
-                if c < best {
-                    best = c;
-                    self.p_batt.push(set.p_batt_w[i]);
-                    self.cost.push(c);
-                    self.source.push(i as u32);
-                }
-            }
-            self.offsets.push(self.p_batt.len());
+    }
+
+    /// The staircase step: set candidate i joins the stage being built when
+    /// its cost (ṁ_H2,i + λ_N·ṁ_NOx,i)·Δt is below `best`, that of every
+    /// candidate before it (which charge more); then `best` is its cost.
+    #[inline(always)]
+    fn offer(
+        &mut self,
+        set: &CandidateSet,
+        i: usize,
+        lambda_n: f64,
+        dt: f64,
+        best: &mut f64,
+    ) -> bool {
+        let c = (set.h2_gps[i] + lambda_n * set.nox_gps[i]) * dt;
+        let kept = c < *best;
+        if kept {
+            *best = c;
+            self.p_batt.push(set.p_batt_w[i]);
+            self.cost.push(c);
+            self.source.push(i as u32);
         }
+        kept
+    }
+
+    /// Closes the stage being built.
+    fn end_stage(&mut self) {
+        self.offsets.push(self.p_batt.len());
     }
 
     /// Candidate-set index of kept candidate `c` of stage `k`.

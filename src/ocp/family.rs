@@ -28,10 +28,6 @@ pub(super) struct WeightedFamily {
     /// offering it, in member order).
     first_cost: Vec<usize>,
     costs: Vec<f64>,
-    /// mask[i − first] = the members offering set candidate i of a stage.
-    mask: Vec<u64>,
-    /// Per member, its next kept candidate of the stage being built.
-    cursor: Vec<usize>,
     step: BatteryStep,
 }
 
@@ -66,22 +62,21 @@ impl WeightedFamily {
             offered: Vec::new(),
             first_cost: Vec::new(),
             costs: Vec::new(),
-            mask: Vec::new(),
-            cursor: Vec::new(),
             step: BatteryStep::new(battery, dt),
         }
     }
 
-    /// The staircases of `weights` and their union, in the buffers of `self`.
+    /// The staircases of `weights` and their union, in the buffers of `self`,
+    /// in one pass over the set.
     fn rebuild(&mut self, set: &CandidateSet, battery: &Battery, dt: f64, weights: &[f64]) {
         debug_assert!(weights.len() <= MAX_FAMILY);
         self.step = BatteryStep::new(battery, dt);
         self.members.truncate(weights.len());
-        for (p, &w) in self.members.iter_mut().zip(weights) {
-            p.rebuild(set, battery, dt, w);
+        while self.members.len() < weights.len() {
+            self.members.push(WeightedProblem::empty(battery, dt));
         }
-        for &w in &weights[self.members.len()..] {
-            self.members.push(WeightedProblem::new(set, battery, dt, w));
+        for p in &mut self.members {
+            p.clear(battery, dt);
         }
         self.offsets.clear();
         self.offsets.push(0);
@@ -89,46 +84,36 @@ impl WeightedFamily {
         self.offered.clear();
         self.first_cost.clear();
         self.costs.clear();
-        // One cost per member and kept candidate; the union has at most as
-        // many candidates, and at most those of the set.
-        let own: usize = self.members.iter().map(|p| p.p_batt.len()).sum();
-        let union = own.min(set.len());
-        self.p_batt.reserve(union);
-        self.offered.reserve(union);
-        self.first_cost.reserve(union);
-        self.costs.reserve(own);
         for k in 0..set.num_stages() {
-            self.push_union(set, k);
+            self.push_stage(set, k, weights, dt);
         }
     }
 
-    /// The union candidates of stage `k`, in the order of the set.
-    fn push_union(&mut self, set: &CandidateSet, k: usize) {
-        let range = set.range(k);
-        self.mask.clear();
-        self.mask.resize(range.len(), 0);
-        for (m, p) in self.members.iter().enumerate() {
-            for &src in &p.source[p.offsets[k]..p.offsets[k + 1]] {
-                self.mask[src as usize - range.start] |= 1 << m;
+    /// Stage `k` of every member's staircase and of their union, in the
+    /// order of the set: a union candidate is one some member keeps.
+    fn push_stage(&mut self, set: &CandidateSet, k: usize, weights: &[f64], dt: f64) {
+        let mut best = [f64::INFINITY; MAX_FAMILY];
+        for i in set.range(k) {
+            let mut bits = 0u64;
+            for (m, (p, &w)) in self.members.iter_mut().zip(weights).enumerate() {
+                if p.offer(set, i, w, dt, &mut best[m]) {
+                    bits |= 1 << m;
+                }
             }
-        }
-        self.cursor.clear();
-        self.cursor
-            .extend(self.members.iter().map(|p| p.offsets[k]));
-        for (i, &bits) in range.zip(&self.mask) {
             if bits == 0 {
                 continue;
             }
             self.p_batt.push(set.p_batt_w[i]);
             self.offered.push(bits);
             self.first_cost.push(self.costs.len());
-            let mut rest = bits;
-            while rest != 0 {
-                let m = rest.trailing_zeros() as usize;
-                self.costs.push(self.members[m].cost[self.cursor[m]]);
-                self.cursor[m] += 1;
-                rest &= rest - 1;
+            for (m, p) in self.members.iter().enumerate() {
+                if bits & (1 << m) != 0 {
+                    self.costs.extend(p.cost.last());
+                }
             }
+        }
+        for p in &mut self.members {
+            p.end_stage();
         }
         self.offsets.push(self.p_batt.len());
     }
