@@ -23,12 +23,11 @@
 use super::error::DpError;
 use super::forward::{self, End, ForwardPass, Pick, Termination};
 use super::grid::{StateGrid, ON_POINT_TOL};
-use super::kernel::min_over_candidates;
+use super::kernel::{best_in_row, min_over_candidates};
 use super::problem::{Problem, Stage, Transition};
 use super::reach;
 use super::reuse;
 use super::row::{Boundary, Row};
-use super::scan::best_in_row;
 use super::solver::Solution;
 use crate::numfmt::Num;
 

@@ -11,12 +11,13 @@
 //! multiply-adds is never enabled by the compiler.
 
 use super::grid::StateGrid;
+use super::problem::Transition;
 use super::problem::{BatchCost, SharedStage, Stage};
 pub(super) use super::row::Target;
 use super::row::{accumulate, accumulate_shared, Row};
-use super::scan::best_dpm;
 #[cfg(target_arch = "x86_64")]
 use super::scan::best_dpm_avx512;
+use super::scan::{best_dpm, best_in_row_any};
 
 /// The vector units the hot loop is compiled for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -99,6 +100,45 @@ dispatched! {
     /// for all members (`points` is the whole grid).
     fn min_over_shared<S: SharedStage>(stage: &S, points: &[f64], targets: &mut [Target<'_>])
         = min_over_shared_any in min_over_shared_avx512, min_over_shared_avx2
+}
+
+/// The best candidate at state `x` against Ĩ[J_k+1] = `next`
+/// ([`best_in_row_any`]: its value, index and transition), compiled for
+/// the CPU's widest unit.
+pub(super) fn best_in_row<S: Stage>(
+    stage: &S,
+    next: &Row,
+    x: f64,
+) -> (f64, usize, Option<Transition>) {
+    match unit() {
+        // SAFETY: unit() found every feature this copy is compiled with.
+        #[cfg(target_arch = "x86_64")]
+        Unit::Avx512 => unsafe { best_in_row_avx512(stage, next, x) },
+        // SAFETY: as above.
+        #[cfg(target_arch = "x86_64")]
+        Unit::Avx2 => unsafe { best_in_row_avx2(stage, next, x) },
+        _ => best_in_row_any(stage, next, x),
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512dq,avx512vl,avx2,avx")]
+unsafe fn best_in_row_avx512<S: Stage>(
+    stage: &S,
+    next: &Row,
+    x: f64,
+) -> (f64, usize, Option<Transition>) {
+    best_in_row_any(stage, next, x)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,avx")]
+unsafe fn best_in_row_avx2<S: Stage>(
+    stage: &S,
+    next: &Row,
+    x: f64,
+) -> (f64, usize, Option<Transition>) {
+    best_in_row_any(stage, next, x)
 }
 
 /// DPM conventions: out_i = min_c Jt(x_i, c) and args_i its lowest argmin
@@ -328,6 +368,75 @@ mod tests {
                 assert_eq!(bits(&out), bits(&expected), "AVX-512 loop");
             }
         }
+    }
+
+    /// Every candidate of [`Curved`] twice in a row: each value is reached
+    /// by two candidates, and the first of them must be chosen.
+    struct Twice(Curved);
+
+    impl Stage for Twice {
+        fn num_candidates(&self) -> usize {
+            2 * Stage::num_candidates(&self.0)
+        }
+        fn transition(&self, c: usize, x: f64) -> Option<Transition> {
+            self.0.transition(c / 2, x)
+        }
+    }
+
+    #[test]
+    fn the_best_candidate_in_a_row_is_that_of_the_running_scan() {
+        let grid = StateGrid::linspace(0.0, 1.0, 41).unwrap();
+        let values: Vec<f64> = grid
+            .points()
+            .iter()
+            .map(|x| (4.0 * x).sin() + 1.5)
+            .collect();
+        let row = Row::new(
+            &grid,
+            &values,
+            Boundary {
+                lo: 0.21,
+                j_lo: 1.9,
+                hi: 0.64,
+                j_hi: 1.1,
+            },
+        );
+        let stage = Twice(Curved {
+            pull: (0..37).map(|i| -0.8 + 0.07 * i as f64).collect(),
+        });
+        let (mut chosen, mut none) = (0, 0);
+        for i in 0..=400 {
+            let x = i as f64 / 400.0;
+            let n = Stage::num_candidates(&stage);
+            let expected = super::super::scan::best_candidate(
+                (0..n).filter_map(|c| stage.transition(c, x).map(|t| (c, t))),
+                |y| row.interp(y),
+            );
+            let got = best_in_row(&stage, &row, x);
+            let key = |(v, c, t): (f64, usize, Option<Transition>)| {
+                (
+                    v.to_bits(),
+                    c,
+                    t.map(|t| (t.next_state.to_bits(), t.cost.to_bits())),
+                )
+            };
+            assert_eq!(key(got), key(expected), "state {x}");
+            assert_eq!(
+                key(best_in_row_any(&stage, &row, x)),
+                key(expected),
+                "state {x}"
+            );
+            if got.2.is_some() {
+                assert_eq!(got.1 % 2, 0, "state {x}: the first of two equal candidates");
+                chosen += 1;
+            } else {
+                none += 1;
+            }
+        }
+        assert!(
+            chosen > 50 && none > 50,
+            "{chosen} states with a choice, {none} without"
+        );
     }
 
     /// [`Curved`]'s candidates shared by two members: the first offers the

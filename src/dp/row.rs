@@ -97,6 +97,16 @@ impl Row {
         let bounds = (self.bound.lo, self.bound.hi);
         cell_value(bounds, x, t, self.values[i], self.values[i + 1])
     }
+
+    /// value_c = g_c + Ĩ[J](x'_c) for the transitions of one state (x'_c NaN
+    /// where infeasible, which gives +∞): a loop without a dependency from
+    /// one candidate to the next.
+    #[inline(always)]
+    pub(super) fn values_at(&self, next: &[f64], cost: &[f64], value: &mut [f64]) {
+        for ((v, &x), &g) in value.iter_mut().zip(next).zip(cost) {
+            *v = g + self.interp(x);
+        }
+    }
 }
 
 /// out_j = min(out_j, g_j + Ĩ[J](x'_j)) for the states first + j, run by

@@ -4,6 +4,7 @@
 //! interpolated.
 
 use super::grid::StateGrid;
+use super::lanes::windows;
 use super::problem::{Stage, Transition};
 use super::row::Row;
 
@@ -46,26 +47,48 @@ pub(super) fn best_strict<S: Stage>(
 }
 
 /// Boundary-line method: the transitions of [`Stage::transitions_from`]
-/// (`NaN` next state where infeasible) against Ĩ[J_k+1] = [`Row::interp`].
+/// (`NaN` next state where infeasible) against Ĩ[J_k+1] = [`Row::interp`],
+/// the result of [`best_candidate`] over them: every value first
+/// ([`Row::values_at`]), their minimum over eight lanes, then the first
+/// candidate with that value. `min` is exact and NaN values (+∞ − +∞ in a
+/// cell) drop out of both scans, so the candidate and its value are those
+/// of the running scan. Inlined into the copies of `kernel::best_in_row`.
 #[inline(always)]
-pub(super) fn best_in_row<S: Stage>(
+pub(super) fn best_in_row_any<S: Stage>(
     stage: &S,
     row: &Row,
     x: f64,
 ) -> (f64, usize, Option<Transition>) {
     let nc = stage.num_candidates();
-    let (mut next, mut cost) = (vec![0.0; nc], vec![0.0; nc]);
+    let (mut next, mut cost, mut value) = (vec![0.0; nc], vec![0.0; nc], vec![0.0; nc]);
     stage.transitions_from(x, &mut next, &mut cost);
-    best_candidate(
-        (0..nc).filter(|&c| !next[c].is_nan()).map(|c| {
+    row.values_at(&next, &cost, &mut value);
+    let best = lowest(&value);
+    match value.iter().position(|&v| v == best) {
+        Some(c) if best < f64::INFINITY => {
             let t = Transition {
                 next_state: next[c],
                 cost: cost[c],
             };
-            (c, t)
-        }),
-        |y| row.interp(y),
-    )
+            (value[c], c, Some(t))
+        }
+        _ => (f64::INFINITY, 0, None),
+    }
+}
+
+/// The least of `values` (NaN ones left out; +∞ when none is left), as
+/// eight running minima over the [`windows`] of the slice.
+#[inline(always)]
+fn lowest(values: &[f64]) -> f64 {
+    let mut lanes = [f64::INFINITY; 8];
+    for w in windows(values.len()) {
+        for chunk in values[w].chunks(8) {
+            for (l, &v) in lanes.iter_mut().zip(chunk) {
+                *l = l.min(v);
+            }
+        }
+    }
+    lanes.into_iter().fold(f64::INFINITY, f64::min)
 }
 
 /// DPM conventions: `(min_c Jt(x, c), lowest argmin)` over the transitions
