@@ -174,6 +174,15 @@ impl WeightedProblem {
             }
             self.end_stage();
         }
+        self.fit();
+    }
+
+    /// Gives back the memory the buffers do not need ([`reuse::fit`]).
+    fn fit(&mut self) {
+        reuse::fit(&mut self.offsets);
+        reuse::fit(&mut self.p_batt);
+        reuse::fit(&mut self.cost);
+        reuse::fit(&mut self.source);
     }
 
     /// No stage, in the buffers of `self`.

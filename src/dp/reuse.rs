@@ -9,8 +9,9 @@
 //! returns here are handed to its next solve instead.
 //!
 //! What a table holds never depends on its history: [`take_filled`] writes
-//! every entry. A thread keeps at most [`KEPT`] tables, the memory of its
-//! largest family so far (which its peak held anyway), until it ends.
+//! every entry, and gives back the memory of a table more than twice as
+//! large as needed (from a longer mission). A thread keeps at most [`KEPT`]
+//! tables, those of its largest family so far, until it ends.
 
 use std::cell::RefCell;
 
@@ -30,6 +31,10 @@ pub(super) fn take_filled(len: usize, value: f64) -> Vec<f64> {
         .flatten()
         .unwrap_or_default();
     table.clear();
+    if table.capacity() / 2 > len {
+        // A table of a longer mission: keep only what this one needs.
+        table.shrink_to(len);
+    }
     table.resize(len, value);
     table
 }

@@ -7,7 +7,7 @@
 //! it ([`crate::dp::family`]).
 
 use super::battery_step::BatteryStep;
-use super::reuse::{lend, Slot};
+use super::reuse::{fit, lend, Slot};
 use super::WeightedProblem;
 use crate::components::Battery;
 use crate::dp::{Family, SharedStage};
@@ -87,6 +87,14 @@ impl WeightedFamily {
         for k in 0..set.num_stages() {
             self.push_stage(set, k, weights, dt);
         }
+        for p in &mut self.members {
+            p.fit();
+        }
+        fit(&mut self.offsets);
+        fit(&mut self.p_batt);
+        fit(&mut self.offered);
+        fit(&mut self.first_cost);
+        fit(&mut self.costs);
     }
 
     /// Stage `k` of every member's staircase and of their union, in the

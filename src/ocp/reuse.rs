@@ -6,7 +6,9 @@
 //! page faulted in by the kernel, then handed back when the allocator
 //! trimmed: that took 18 % of a repeated family solve (README
 //! "Performance"). A value lent by [`lend`] is always rebuilt before use,
-//! so what it holds never depends on what the thread solved before.
+//! so what it holds never depends on what the thread solved before; a
+//! rebuilt buffer that fills less than half of its memory gives the rest
+//! back ([`fit`]).
 
 use std::cell::Cell;
 use std::thread::LocalKey;
@@ -40,6 +42,15 @@ pub(super) fn lend<T: 'static, R>(
     result
 }
 
+/// Hands back the memory of a rebuilt buffer that fills less than half of
+/// its capacity (as after a longer mission), so that a thread keeps about
+/// what its current solves need, not what its largest one needed.
+pub(super) fn fit<T>(v: &mut Vec<T>) {
+    if v.capacity() / 2 > v.len() {
+        v.shrink_to_fit();
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -65,5 +76,17 @@ mod tests {
         assert_eq!(first.1, 100);
         assert_eq!((ptr, len), (first.0, 10), "the same buffer, rebuilt");
         assert_eq!(inner, vec![7]);
+    }
+
+    #[test]
+    fn a_buffer_far_too_large_is_shrunk_and_a_fitting_one_kept() {
+        let mut v: Vec<u32> = Vec::with_capacity(1000);
+        v.extend(0..600);
+        fit(&mut v);
+        assert_eq!(v.capacity(), 1000);
+        v.truncate(100);
+        fit(&mut v);
+        assert!(v.capacity() < 200, "capacity {}", v.capacity());
+        assert_eq!(v, (0..100).collect::<Vec<_>>());
     }
 }
