@@ -18,10 +18,10 @@
 //! bit-identical to its own solve.
 //!
 //! Each thread keeps the problems of its last solve and rebuilds the next
-//! ones in their buffers (`reuse`), and the DP core does the same with the
-//! cost-to-go tables: a thread holds on to the memory of the largest family
-//! it solved until it ends. A result never depends on what its thread
-//! solved before (tested).
+//! ones in their buffers (`dp::reuse`), as the DP core does with the
+//! cost-to-go tables: a thread holds on to about one family's memory, sized
+//! to its current mission, until it ends. A result never depends on what
+//! its thread solved before (tested).
 
 use crate::components::Battery;
 use crate::dp::{self, BatchCost, Family, Problem, StateGrid, Termination, Transition};
@@ -31,11 +31,10 @@ use serde::{Deserialize, Serialize};
 mod battery_step;
 mod error;
 mod family;
-mod reuse;
 
+use crate::dp::reuse::{self, lend, Slot};
 use battery_step::BatteryStep;
 use family::{with_family, MAX_FAMILY};
-use reuse::{lend, Slot};
 
 pub use error::{Infeasible, OcpError};
 

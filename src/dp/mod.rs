@@ -23,7 +23,8 @@
 //!   compute at once;
 //! - [`solver`]: the options ([`DpOptions`], [`Conventions`]) and the runner
 //!   [`solve`], which returns a [`Solution`];
-//! - `reuse`: cost-to-go tables kept per thread from one solve for the next;
+//! - `reuse`: memory kept per thread from one solve for the next (the
+//!   cost-to-go tables, and the problems of [`crate::ocp`]);
 //! - [`boundary`]: the final-state window by the boundary-line method;
 //! - [`family`]: problems that share their dynamics ([`Family`]), solved in
 //!   one backward pass ([`solve_family_with_final_window`]).
@@ -69,7 +70,7 @@ mod kernel;
 pub(crate) mod lanes;
 pub mod problem;
 pub mod reach;
-mod reuse;
+pub(crate) mod reuse;
 mod row;
 mod scan;
 pub mod solver;

@@ -1,25 +1,35 @@
-//! Cost-to-go tables kept per thread from one solve for the next.
+//! Memory kept per thread from one solve for the next.
 //!
-//! A solve with a final-state window fills 8·(N + 1)·n_x bytes per problem
-//! and drops them after its forward pass. Freshly allocated, each of those
-//! pages is faulted in by the kernel on its first write and returned to it
-//! when the allocator trims: a study solves thousands of such tables per
-//! thread, and the faults and unmappings took 18 % of the time of a
-//! repeated family solve (README "Performance"). The tables a thread
-//! returns here are handed to its next solve instead.
+//! A study solves the staircases and cost-to-go tables of hundreds of
+//! weights per mission (8·(N + 1)·n_x bytes of table per weight). Built in
+//! fresh memory, each solve grew its vectors by copies and had every page
+//! faulted in by the kernel on its first write, then handed back when the
+//! allocator trimmed: that took 18 % of a repeated family solve (README
+//! "Performance"). Instead, a thread keeps:
+//! - the cost-to-go tables its solves return ([`give_back`]), handed to its
+//!   next solves ([`take_filled`]), at most [`KEPT`] of them;
+//! - any value lent by [`lend`] from a thread-local [`Slot`] (the problems
+//!   of [`crate::ocp`]), rebuilt before each use.
 //!
-//! What a table holds never depends on its history: [`take_filled`] writes
-//! every entry, and gives back the memory of a table more than twice as
-//! large as needed (from a longer mission). A thread keeps at most [`KEPT`]
-//! tables, those of its largest family so far, until it ends.
+//! What a solve gets never depends on what the thread solved before:
+//! [`take_filled`] writes every entry, and a lent value is always rebuilt.
+//! A buffer more than twice as large as it needs to be (after a longer
+//! mission) gives the rest of its memory back ([`fit`]), so a thread keeps
+//! about what its current mission needs.
 
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
+use std::thread::LocalKey;
 
 /// Most tables one thread keeps (the largest family of [`crate::ocp`]).
 const KEPT: usize = 64;
 
 thread_local! {
     static TABLES: RefCell<Vec<Vec<f64>>> = const { RefCell::new(Vec::new()) };
+}
+
+/// Whether a buffer of `capacity` is more than twice what `needed` asks.
+fn too_large(capacity: usize, needed: usize) -> bool {
+    capacity / 2 > needed
 }
 
 /// A table of `len` entries, each `value`, in memory a solve of this thread
@@ -31,8 +41,7 @@ pub(super) fn take_filled(len: usize, value: f64) -> Vec<f64> {
         .flatten()
         .unwrap_or_default();
     table.clear();
-    if table.capacity() / 2 > len {
-        // A table of a longer mission: keep only what this one needs.
+    if too_large(table.capacity(), len) {
         table.shrink_to(len);
     }
     table.resize(len, value);
@@ -47,6 +56,43 @@ pub(super) fn give_back(table: Vec<f64>) {
             kept.push(table);
         }
     });
+}
+
+/// A thread's kept value (none before its first solve, or while lent).
+pub(crate) struct Slot<T>(Cell<Option<T>>);
+
+impl<T> Slot<T> {
+    pub(crate) const fn new() -> Self {
+        Slot(Cell::new(None))
+    }
+}
+
+/// `use_it(v)` with `v` the value kept in `slot` (or `make()` when there is
+/// none, as for a solve nested in another), rebuilt by `rebuild`; `v` is
+/// kept again afterwards.
+pub(crate) fn lend<T: 'static, R>(
+    slot: &'static LocalKey<Slot<T>>,
+    make: impl FnOnce() -> T,
+    rebuild: impl FnOnce(&mut T),
+    use_it: impl FnOnce(&T) -> R,
+) -> R {
+    let mut value = slot
+        .try_with(|s| s.0.take())
+        .ok()
+        .flatten()
+        .unwrap_or_else(make);
+    rebuild(&mut value);
+    let result = use_it(&value);
+    let _ = slot.try_with(|s| s.0.set(Some(value)));
+    result
+}
+
+/// Hands back the memory of a rebuilt buffer that fills less than half of
+/// its capacity.
+pub(crate) fn fit<T>(v: &mut Vec<T>) {
+    if too_large(v.capacity(), v.len()) {
+        v.shrink_to_fit();
+    }
 }
 
 #[cfg(test)]
@@ -65,6 +111,10 @@ mod tests {
         assert!(again.iter().all(|&v| v == f64::INFINITY));
         let bigger = take_filled(2000, 0.5);
         assert!(bigger.iter().all(|&v| v == 0.5));
+        give_back(bigger);
+        let small = take_filled(100, 2.0);
+        assert!(small.capacity() < 200, "capacity {}", small.capacity());
+        assert!(small.iter().all(|&v| v == 2.0));
     }
 
     #[test]
@@ -78,5 +128,40 @@ mod tests {
         })
         .join()
         .unwrap();
+    }
+
+    thread_local! {
+        static LENT: Slot<Vec<u32>> = const { Slot::new() };
+    }
+
+    #[test]
+    fn the_value_is_kept_rebuilt_and_made_anew_when_nested() {
+        let fill = |n: u32| {
+            move |v: &mut Vec<u32>| {
+                v.clear();
+                v.extend(0..n);
+            }
+        };
+        let first = lend(&LENT, Vec::new, fill(100), |v| (v.as_ptr(), v.len()));
+        let (ptr, len, inner) = lend(&LENT, Vec::new, fill(10), |v| {
+            // A nested lend finds the slot empty and makes its own.
+            let inner = lend(&LENT, || vec![7], |_| {}, |w| w.clone());
+            (v.as_ptr(), v.len(), inner)
+        });
+        assert_eq!(first.1, 100);
+        assert_eq!((ptr, len), (first.0, 10), "the same buffer, rebuilt");
+        assert_eq!(inner, vec![7]);
+    }
+
+    #[test]
+    fn a_buffer_far_too_large_is_shrunk_and_a_fitting_one_kept() {
+        let mut v: Vec<u32> = Vec::with_capacity(1000);
+        v.extend(0..600);
+        fit(&mut v);
+        assert_eq!(v.capacity(), 1000);
+        v.truncate(100);
+        fit(&mut v);
+        assert!(v.capacity() < 200, "capacity {}", v.capacity());
+        assert_eq!(v, (0..100).collect::<Vec<_>>());
     }
 }

@@ -7,9 +7,9 @@
 //! it ([`crate::dp::family`]).
 
 use super::battery_step::BatteryStep;
-use super::reuse::{fit, lend, Slot};
 use super::WeightedProblem;
 use crate::components::Battery;
+use crate::dp::reuse::{fit, lend, Slot};
 use crate::dp::{Family, SharedStage};
 use crate::vehicle::candidates::CandidateSet;
 
