@@ -57,11 +57,11 @@ pub fn vector_width() -> &'static str {
 macro_rules! dispatched {
     (
         $(#[$doc:meta])*
-        fn $name:ident<S: $bound:path>($($arg:ident: $ty:ty),*)
+        fn $name:ident<S: $bound:path>($($arg:ident: $ty:ty),*) $(-> $ret:ty)?
             = $body:ident in $avx512:ident, $avx2:ident
     ) => {
         $(#[$doc])*
-        pub(super) fn $name<S: $bound>($($arg: $ty),*) {
+        pub(super) fn $name<S: $bound>($($arg: $ty),*) $(-> $ret)? {
             match unit() {
                 // SAFETY: unit() found every feature this copy is compiled with.
                 #[cfg(target_arch = "x86_64")]
@@ -75,13 +75,13 @@ macro_rules! dispatched {
 
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx512f,avx512dq,avx512vl,avx2,avx")]
-        unsafe fn $avx512<S: $bound>($($arg: $ty),*) {
+        unsafe fn $avx512<S: $bound>($($arg: $ty),*) $(-> $ret)? {
             $body($($arg),*)
         }
 
         #[cfg(target_arch = "x86_64")]
         #[target_feature(enable = "avx2,avx")]
-        unsafe fn $avx2<S: $bound>($($arg: $ty),*) {
+        unsafe fn $avx2<S: $bound>($($arg: $ty),*) $(-> $ret)? {
             $body($($arg),*)
         }
     };
@@ -102,43 +102,11 @@ dispatched! {
         = min_over_shared_any in min_over_shared_avx512, min_over_shared_avx2
 }
 
-/// The best candidate at state `x` against Ĩ[J_k+1] = `next`
-/// ([`best_in_row_any`]: its value, index and transition), compiled for
-/// the CPU's widest unit.
-pub(super) fn best_in_row<S: Stage>(
-    stage: &S,
-    next: &Row,
-    x: f64,
-) -> (f64, usize, Option<Transition>) {
-    match unit() {
-        // SAFETY: unit() found every feature this copy is compiled with.
-        #[cfg(target_arch = "x86_64")]
-        Unit::Avx512 => unsafe { best_in_row_avx512(stage, next, x) },
-        // SAFETY: as above.
-        #[cfg(target_arch = "x86_64")]
-        Unit::Avx2 => unsafe { best_in_row_avx2(stage, next, x) },
-        _ => best_in_row_any(stage, next, x),
-    }
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx512dq,avx512vl,avx2,avx")]
-unsafe fn best_in_row_avx512<S: Stage>(
-    stage: &S,
-    next: &Row,
-    x: f64,
-) -> (f64, usize, Option<Transition>) {
-    best_in_row_any(stage, next, x)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,avx")]
-unsafe fn best_in_row_avx2<S: Stage>(
-    stage: &S,
-    next: &Row,
-    x: f64,
-) -> (f64, usize, Option<Transition>) {
-    best_in_row_any(stage, next, x)
+dispatched! {
+    /// The best candidate at state `x` against Ĩ[J_k+1] = `next`
+    /// ([`best_in_row_any`]: its value, index and transition).
+    fn best_in_row<S: Stage>(stage: &S, next: &Row, x: f64) -> (f64, usize, Option<Transition>)
+        = best_in_row_any in best_in_row_avx512, best_in_row_avx2
 }
 
 /// DPM conventions: out_i = min_c Jt(x_i, c) and args_i its lowest argmin
