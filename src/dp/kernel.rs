@@ -274,6 +274,17 @@ mod tests {
         }
     }
 
+    /// Ĩ[J] of J = `j` on `grid`, with the feasible interval [lo, hi] and
+    /// the cost-to-go (j_lo, j_hi) on its ends.
+    fn row_of(
+        grid: &StateGrid,
+        j: impl Fn(f64) -> f64,
+        (lo, j_lo, hi, j_hi): (f64, f64, f64, f64),
+    ) -> Row {
+        let values: Vec<f64> = grid.points().iter().map(|&x| j(x)).collect();
+        Row::new(grid, &values, Boundary { lo, j_lo, hi, j_hi })
+    }
+
     /// min_c [g(c, f(x, c)) + Ĩ[J](f(x, c))] by [`Row::interp`] at each
     /// state, over the candidates feasible at x for which `cost` gives a g.
     fn reference(
@@ -299,18 +310,7 @@ mod tests {
     #[test]
     fn every_vector_width_gives_the_bits_of_the_scalar_interpolation() {
         let grid = StateGrid::linspace(0.0, 1.0, 101).unwrap();
-        let values: Vec<f64> = grid
-            .points()
-            .iter()
-            .map(|x| (7.0 * x).cos() + x * x)
-            .collect();
-        let bound = Boundary {
-            lo: 0.123,
-            j_lo: 0.9,
-            hi: 0.871,
-            j_hi: 1.4,
-        };
-        let row = Row::new(&grid, &values, bound);
+        let row = row_of(&grid, |x| (7.0 * x).cos() + x * x, (0.123, 0.9, 0.871, 1.4));
         let stage = Curved {
             pull: (0..60).map(|i| -0.8 + 0.06 * i as f64).collect(),
         };
@@ -354,21 +354,7 @@ mod tests {
     #[test]
     fn the_best_candidate_in_a_row_is_that_of_the_running_scan() {
         let grid = StateGrid::linspace(0.0, 1.0, 41).unwrap();
-        let values: Vec<f64> = grid
-            .points()
-            .iter()
-            .map(|x| (4.0 * x).sin() + 1.5)
-            .collect();
-        let row = Row::new(
-            &grid,
-            &values,
-            Boundary {
-                lo: 0.21,
-                j_lo: 1.9,
-                hi: 0.64,
-                j_hi: 1.1,
-            },
-        );
+        let row = row_of(&grid, |x| (4.0 * x).sin() + 1.5, (0.21, 1.9, 0.64, 1.1));
         let stage = Twice(Curved {
             pull: (0..37).map(|i| -0.8 + 0.07 * i as f64).collect(),
         });
@@ -433,33 +419,10 @@ mod tests {
     #[test]
     fn every_vector_width_gives_the_same_bits_for_a_family() {
         let grid = StateGrid::linspace(0.0, 1.0, 101).unwrap();
-        let values = |m: f64| -> Vec<f64> {
-            grid.points()
-                .iter()
-                .map(|x| (7.0 * x + m).cos() + x * x)
-                .collect()
-        };
+        let j = |m: f64| move |x: f64| (7.0 * x + m).cos() + x * x;
         let rows = [
-            Row::new(
-                &grid,
-                &values(0.0),
-                Boundary {
-                    lo: 0.123,
-                    j_lo: 0.9,
-                    hi: 0.871,
-                    j_hi: 1.4,
-                },
-            ),
-            Row::new(
-                &grid,
-                &values(1.0),
-                Boundary {
-                    lo: 0.05,
-                    j_lo: 0.2,
-                    hi: 0.6,
-                    j_hi: 0.3,
-                },
-            ),
+            row_of(&grid, j(0.0), (0.123, 0.9, 0.871, 1.4)),
+            row_of(&grid, j(1.0), (0.05, 0.2, 0.6, 0.3)),
         ];
         let stage = Curved {
             pull: (0..60).map(|i| -0.8 + 0.06 * i as f64).collect(),
